@@ -55,8 +55,17 @@ from solver_fem.fe.strain_energy import StrainEnergy
 
 _STIFFNESS_POINTS = np.array([-1.0, 1.0]) / np.sqrt(3.0)
 _STIFFNESS_WEIGHTS = np.array([1.0, 1.0])
+STIFFNESS_POINT_COUNT = _STIFFNESS_POINTS.size
+_STIFFNESS_FIELDS = ("axial_stiffness", "torsion_stiffness", "flap_bending_stiffness", "chord_bending_stiffness",
+                     "chord_shear_stiffness", "flap_shear_stiffness")
 _MASS_POINTS = np.array([-np.sqrt(0.6), 0.0, np.sqrt(0.6)])
 _MASS_WEIGHTS = np.array([5.0, 8.0, 5.0]) / 9.0
+
+
+def stiffness_point_fractions():
+    """Where each element's stiffness points lie, as fractions (0..1) of its length from its first node
+    (for a straight element with its middle node at mid-length): sample a varying section there."""
+    return 0.5 * (1.0 + _STIFFNESS_POINTS)
 
 
 def _shape_functions(xi):
@@ -72,7 +81,11 @@ class BeamSection:
 
     Stiffnesses: axial EA, torsion GJ, flap bending EI (curvature about the
     chord axis y), chord bending EI (about z), shear GA (None: equal to EA,
-    see the module docstring). Inertia per unit length: mass, flap and chord mass moments
+    see the module docstring). A stiffness may also be given at each
+    element's stiffness points, shape (n_elements, STIFFNESS_POINT_COUNT),
+    for a section that varies along the element (a tapered flexure): the
+    quadrature then samples it there (see stiffness_point_fractions).
+    Inertia per unit length: mass, flap and chord mass moments
     about the centre of mass. Offsets from the reference line, in section
     axes (y chordwise, z flapwise).
     """
@@ -92,13 +105,21 @@ class BeamSection:
     elastic_axis_offset_flap: np.ndarray = 0.0
 
     def broadcast(self, n_elements):
-        """A copy with every property an array of length n_elements (shear None kept)."""
+        """A copy with every property an array of length n_elements (shear None kept); stiffnesses given
+        per stiffness point keep their (n_elements, STIFFNESS_POINT_COUNT) shape."""
         values = {}
         for f in fields(self):
             value = getattr(self, f.name)
-            values[f.name] = None if value is None else np.broadcast_to(np.asarray(value, float), (n_elements,)).copy()
-        for name in ("axial_stiffness", "torsion_stiffness", "flap_bending_stiffness", "chord_bending_stiffness",
-                     "chord_shear_stiffness", "flap_shear_stiffness"):
+            if value is None:
+                values[f.name] = None
+                continue
+            value = np.asarray(value, float)
+            per_point = f.name in _STIFFNESS_FIELDS and value.ndim == 2
+            if per_point and value.shape != (n_elements, STIFFNESS_POINT_COUNT):
+                raise ValueError(f"beam section {f.name} per stiffness point must be ({n_elements}, "
+                                 f"{STIFFNESS_POINT_COUNT}), got {value.shape}")
+            values[f.name] = value.copy() if per_point else np.broadcast_to(value, (n_elements,)).copy()
+        for name in _STIFFNESS_FIELDS:
             if values[name] is not None and np.any(values[name] <= 0.0):
                 raise ValueError(f"beam section {name} must be positive, got {values[name]}")
         for name in ("mass_per_length", "flap_inertia_per_length", "chord_inertia_per_length"):
@@ -167,29 +188,33 @@ class BeamElements:
 
     # ----- stiffness ----------------------------------------------------
     def _section_stiffness(self):
-        """6x6 section stiffness about the reference line, (n_elements, 6, 6)."""
+        """6x6 section stiffness about the reference line at each stiffness point, (n_elements, n_points, 6, 6)."""
         s = self.section
+        n_elements = s.mass_per_length.shape[0]
+
+        def at_points(value):
+            return np.broadcast_to(value.reshape(n_elements, -1), (n_elements, STIFFNESS_POINT_COUNT))
+
         chord_shear = s.axial_stiffness if s.chord_shear_stiffness is None else s.chord_shear_stiffness
         flap_shear = s.axial_stiffness if s.flap_shear_stiffness is None else s.flap_shear_stiffness
-        diagonal = np.stack(
-            [s.axial_stiffness, chord_shear, flap_shear, s.torsion_stiffness,
-             s.flap_bending_stiffness, s.chord_bending_stiffness], axis=-1
-        )
-        at_elastic_axis = diagonal[:, :, None] * np.eye(6)
+        diagonal = np.stack([at_points(v) for v in (s.axial_stiffness, chord_shear, flap_shear, s.torsion_stiffness,
+                                                     s.flap_bending_stiffness, s.chord_bending_stiffness)], axis=-1)
+        at_elastic_axis = diagonal[..., None] * np.eye(6)
         # Strains at the elastic axis e from reference-line strains:
         # Gamma_e = Gamma + K x e = Gamma - skew(e) K, K_e = K.
         offset = np.stack([np.zeros_like(s.elastic_axis_offset_chord), s.elastic_axis_offset_chord,
                            s.elastic_axis_offset_flap], axis=-1)
-        transfer = np.broadcast_to(np.eye(6), at_elastic_axis.shape).copy()
+        transfer = np.broadcast_to(np.eye(6), (n_elements, 6, 6)).copy()
         transfer[:, :3, 3:] = -skew(offset)
-        return np.swapaxes(transfer, 1, 2) @ at_elastic_axis @ transfer
+        transfer = transfer[:, None]
+        return np.swapaxes(transfer, -1, -2) @ at_elastic_axis @ transfer
 
     def _quadrature_stiffness(self):
         """Block-diagonal stiffness over all quadrature-point strains, weights included."""
         section = self._section_stiffness()
         n_points = len(_STIFFNESS_POINTS)
         weight = _STIFFNESS_WEIGHTS[None, :] * self._metric_k
-        blocks = np.einsum("eg,gh,eij->egihj", weight, np.eye(n_points), section)
+        blocks = np.einsum("eg,gh,egij->egihj", weight, np.eye(n_points), section)
         return blocks.reshape(section.shape[0], 6 * n_points, 6 * n_points)
 
     def _rotation_field(self, rotations, shape):
@@ -254,7 +279,7 @@ class BeamElements:
         elements = np.arange(self.node_ids.shape[0])
         kinematics = FrameBlock.gather(model, state, self).to_inertial(elements, with_rates=False)
         strain = self._strain(kinematics.positions, kinematics.rotations, elements).reshape(len(elements), -1, 6)
-        return np.einsum("eij,egj->egi", self._section_stiffness(), strain)
+        return np.einsum("egij,egj->egi", self._section_stiffness(), strain)
 
     def stiffness_point_positions(self):
         """Reference arc length of each stiffness point from the element's first node, (n_elements, 2)."""

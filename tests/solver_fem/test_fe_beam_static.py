@@ -179,3 +179,37 @@ def test_point_loads_along_elements(cantilever):
                                  forces=[[0.0, 0.0, load]]))
         errors.append(abs(solve_static(model).positions[-1, 2] / exact - 1.0))
     assert errors[1] < 5e-5 and errors[0] / errors[1] > 100.0
+
+
+def test_tapered_cantilever_with_stiffness_given_at_the_stiffness_points():
+    # A flexure whose EI falls linearly from EI_0 at the root to EI_1 at the tip (the Table 4 yoke), given to
+    # the element at its stiffness points. Tip load P: w = P int_0^L (L - s)^2 / EI(s) ds (unit-load method,
+    # shear made negligible with a large GA), computed here by adaptive quadrature. The 2-point sampling of
+    # EI is a discretization error; measured 1.7e-3, 2.5e-4, 2.5e-5 at 2, 4, 8 elements (rate 2.7, 3.3,
+    # then 3.7 and 3.8 at 16 and 32: fourth order approached), so 5e-5 at 8 elements and a rate above 3
+    # from 4 to 8 are tested (a stiffness read at the element's centre instead gives second order).
+    from scipy.integrate import quad
+
+    from solver_fem.fe.beam import BeamElements, BeamSection, beam_nodes, element_connectivity, stiffness_point_fractions
+    from solver_fem.fe.model import Model
+
+    length, root, tip, load = 7.5, 36000.0, 5040.0, 1e-3
+
+    def stiffness(s):
+        return root + (tip - root) * s / length
+
+    exact = load * quad(lambda s: (length - s) ** 2 / stiffness(s), 0.0, length, epsabs=0, epsrel=1e-13)[0]
+    errors = []
+    for n_elements in (2, 4, 8):
+        model = Model()
+        nodes = beam_nodes(model, [0.0, 0.0, 0.0], [length, 0.0, 0.0], n_elements)
+        starts = np.arange(n_elements) * length / n_elements
+        stations = starts[:, None] + stiffness_point_fractions()[None, :] * length / n_elements
+        section = BeamSection(axial_stiffness=1e12, torsion_stiffness=1e6, flap_bending_stiffness=stiffness(stations),
+                              chord_bending_stiffness=1e6, mass_per_length=1.0)
+        model.add(BeamElements(model, element_connectivity(nodes), section))
+        model.fix(nodes[0])
+        model.add(NodalLoads([nodes[-1]], forces=[[0.0, 0.0, load]]))
+        errors.append(abs(solve_static(model).positions[-1, 2] / exact - 1.0))
+    assert errors[-1] < 5e-5
+    assert np.log2(errors[1] / errors[2]) > 3.0
