@@ -89,7 +89,10 @@ def _term_in_frame(block, term):
     return evaluate_term
 
 
-def _add_force_terms(scatter, group, block, dofs, steps, tangents):
+TANGENT_KINDS = ("stiffness", "damping", "mass")
+
+
+def _add_force_terms(scatter, group, block, dofs, steps, tangents, kinds_wanted=TANGENT_KINDS):
     n_elements, n_dofs_e = dofs.shape
     all_elements = np.arange(n_elements)
     for term in group.terms:
@@ -97,11 +100,20 @@ def _add_force_terms(scatter, group, block, dofs, steps, tangents):
         scatter.add_vector(dofs, evaluate_term(None, None, None, all_elements).real)
         if not tangents:
             continue
-        kinds = ("stiffness", "damping", "mass") if term.uses_rates else ("stiffness",)
+        kinds = ("stiffness",)
+        if term.uses_rates:
+            kinds = TANGENT_KINDS if term.uses_rate_derivatives else TANGENT_KINDS[:2]
+        if term.frame_tangents is not None:
+            exact = term.frame_tangents(block.to_inertial(all_elements, with_rates=True), all_elements)
+            for kind, matrix in exact.items():
+                if kind in kinds_wanted:
+                    scatter.add_matrix(kind, dofs, dofs, matrix)
+            continue
         if term.tangent is not None:
             exact = term.tangent(block.to_inertial(all_elements, with_rates=False), all_elements)
             scatter.add_matrix("stiffness", dofs, dofs, block.matrix_to_frame(all_elements, exact))
             kinds = kinds[1:]
+        kinds = [kind for kind in kinds if kind in kinds_wanted]
         for kind in kinds:
             def perturbed(delta, element_index, kind=kind):
                 arguments = {"stiffness": (delta, None, None), "damping": (None, delta, None),
@@ -129,37 +141,55 @@ def _add_constraints(scatter, constraint_scatter, constraint_values, group, bloc
     def constraint(dq, element_index):
         return group.constraint(block.to_inertial(element_index, dq, with_rates=False), element_index)
 
-    def constraint_jacobian(dq_real, element_index):
-        """G of each batch row at its real perturbation dq_real, by complex step."""
-        batch = dq_real.shape[0]
+    closed_form = getattr(group, "constraint_derivative", None)
+
+    def constraint_jacobian(dq, element_index):
+        """G of each batch row at its perturbation dq (None: unperturbed), in frame coordinates: from the
+        group's closed form (complex-analytic, inertial increments mapped by the frames) or by complex step."""
+        if closed_form is not None:
+            kinematics = block.to_inertial(element_index, dq, with_rates=False)
+            inertial = closed_form(kinematics, element_index)
+            lam = block.frame_orientations[element_index]                        # (batch, nodes, 3, 3)
+            per_node = inertial.reshape(inertial.shape[0], n_per, -1, 3) if not group.scalar_ids.shape[1] else None
+            if per_node is None:
+                raise ValueError("closed-form constraint derivatives are for node-only groups")
+            frames = np.repeat(lam, 2, axis=1)                                  # translation, rotation blocks
+            return np.einsum("bcki,bkij->bckj", per_node, frames).reshape(inertial.shape)
+        batch = element_index.shape[0]
         directions = (1j * COMPLEX_STEP) * np.eye(n_dofs_e)
-        dq = (dq_real[:, None, :] + directions[None]).reshape(-1, n_dofs_e)
-        values = constraint(dq, np.repeat(element_index, n_dofs_e)).imag / COMPLEX_STEP
+        base = np.zeros((batch, n_dofs_e)) if dq is None else dq
+        perturbed = (base[:, None, :] + directions[None]).reshape(-1, n_dofs_e)
+        values = constraint(perturbed, np.repeat(element_index, n_dofs_e)).imag / COMPLEX_STEP
         return values.reshape(batch, n_dofs_e, n_per).transpose(0, 2, 1)
 
     constraint_values[rows.ravel()] = constraint(None, all_elements).real.ravel()
-    jacobian_g = constraint_jacobian(np.zeros((n_elements, n_dofs_e)), all_elements)
+    jacobian_g = constraint_jacobian(None, all_elements).real
     constraint_scatter.add_matrix("G", rows, dofs, jacobian_g)
     scatter.add_vector(dofs, np.einsum("eci,ec->ei", jacobian_g, multipliers))
     if tangents:
         def constraint_force(dq, element_index):
             return np.einsum("bci,bc->bi", constraint_jacobian(dq, element_index), multipliers[element_index])
 
+        # the closed form is complex-analytic: its own complex step gives d(G^T lambda)/dq exactly
         scatter.add_matrix("stiffness", dofs, dofs, batched_jacobian(constraint_force, n_elements, n_dofs_e,
-                                                                     steps, False))
+                                                                     steps, closed_form is not None))
 
 
-def evaluate(model, state, tangents=True):
-    """Evaluation of the model at state (tangent matrices only if tangents)."""
+def evaluate(model, state, tangents=True, kinds=TANGENT_KINDS, groups=None):
+    """Evaluation of the model at state (tangent matrices only if tangents, and of those only the kinds
+    asked for: a static Newton iteration needs the stiffness alone; the others are then zero). groups, if
+    given, restricts it to those element groups (the others contribute nothing, their constraint rows stay
+    zero): how a load that changes one group changes the residual."""
     scatter = _Scatter(model.n_dofs)
     constraint_scatter = _Scatter(model.n_dofs)
     constraint_values = np.zeros(model.n_constraints)
     rows_of = {id(group): (first, count) for group, first, count in model.constraint_rows}
-    for group in model.groups:
-        block = FrameBlock.gather(model, state, group)
+    frame_data = FrameBlock.frame_data(model, state.time_s)
+    for group in model.groups if groups is None else groups:
+        block = FrameBlock.gather(model, state, group, frame_data)
         dofs = block.element_dofs(model, group)
-        steps = _element_steps(model, group)
-        _add_force_terms(scatter, group, block, dofs, steps, tangents)
+        steps = _element_steps(model, group) if tangents else None
+        _add_force_terms(scatter, group, block, dofs, steps, tangents, kinds)
         if id(group) in rows_of:
             first, count = rows_of[id(group)]
             _add_constraints(scatter, constraint_scatter, constraint_values, group, block, dofs, steps,

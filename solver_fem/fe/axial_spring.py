@@ -8,6 +8,7 @@ configuration).
 
 import numpy as np
 
+from solver_fem.fe.rotations import cross
 from solver_fem.fe.strain_energy import StrainEnergy
 
 
@@ -31,7 +32,7 @@ class AxialSprings:
         if np.any(reference <= 0.0):
             raise ValueError("axial spring attachment points coincide: direction undefined")
         self.free_length = reference if free_length is None else np.broadcast_to(np.asarray(free_length, float), (n,)).copy()
-        self._elastic = StrainEnergy(self._stretch, self.stiffness[:, None, None])
+        self._elastic = StrainEnergy(self._stretch, self.stiffness[:, None, None], jacobian=self._stretch_jacobian)
         self.terms = [self._elastic.as_term()]
 
     def length(self, positions, rotations, element_index):
@@ -43,6 +44,15 @@ class AxialSprings:
 
     def _stretch(self, positions, rotations, element_index, time_s=0.0):
         return (self.length(positions, rotations, element_index) - self.free_length[element_index])[:, None]
+
+    def _stretch_jacobian(self, positions, rotations, element_index, time_s=0.0):
+        """d(stretch)/dq (batch, 1, 12) in closed form: e . (dp_b - dp_a), e the unit line between the
+        attachment points, dp = dx + dtheta x rho with rho = R offset (complex-analytic)."""
+        arm_a = _apply(rotations[:, 0], self.offset_a[element_index])
+        arm_b = _apply(rotations[:, 1], self.offset_b[element_index])
+        gap = positions[:, 1] + arm_b - positions[:, 0] - arm_a
+        unit = gap / np.sqrt(np.sum(gap * gap, axis=-1))[:, None]
+        return np.concatenate([-unit, -cross(arm_a, unit), unit, cross(arm_b, unit)], axis=-1)[:, None, :]
 
     def strain_energy(self, kinematics, element_index):
         return self._elastic.energy(kinematics, element_index)

@@ -50,7 +50,8 @@ import numpy as np
 from solver_fem.fe.differentiation import ForceTerm
 from solver_fem.fe.inertia import rigid_mass_kinetic_energy, rigid_mass_wrench
 from solver_fem.fe.kinematics import FrameBlock
-from solver_fem.fe.rotations import exp_and_right_jacobian, exp_map, log_map, rotation_about_axis, skew
+from solver_fem.fe.rotations import (_even_factors, exp_and_right_jacobian, exp_map, jacobian_derivative_factors,
+                                     log_map, rotation_about_axis, skew)
 from solver_fem.fe.strain_energy import StrainEnergy
 
 _STIFFNESS_POINTS = np.array([-1.0, 1.0]) / np.sqrt(3.0)
@@ -62,13 +63,18 @@ _MASS_POINTS = np.array([-np.sqrt(0.6), 0.0, np.sqrt(0.6)])
 _MASS_WEIGHTS = np.array([5.0, 8.0, 5.0]) / 9.0
 
 
+def _jacobian_factors(psi):
+    """sin(t)/t, c1 = (1 - cos t)/t^2, c2 = (t - sin t)/t^3 at rotation vectors psi."""
+    return _even_factors(np.sum(psi * psi, axis=-1))
+
+
 def stiffness_point_fractions():
     """Where each element's stiffness points lie, as fractions (0..1) of its length from its first node
     (for a straight element with its middle node at mid-length): sample a varying section there."""
     return 0.5 * (1.0 + _STIFFNESS_POINTS)
 
 
-def _shape_functions(xi):
+def shape_functions(xi):
     """Quadratic Lagrange shape functions and their xi-derivatives, nodes at xi = -1, 0, 1."""
     n = np.stack([0.5 * xi * (xi - 1.0), 1.0 - xi * xi, 0.5 * xi * (xi + 1.0)], axis=-1)
     dn = np.stack([xi - 0.5, -2.0 * xi, xi + 0.5], axis=-1)
@@ -172,8 +178,8 @@ class BeamElements:
         positions = model.reference_positions[self.node_ids]
         rotations = model.reference_rotations[self.node_ids]
 
-        self._n_k, self._dn_k = _shape_functions(_STIFFNESS_POINTS)
-        self._n_m, dn_m = _shape_functions(_MASS_POINTS)
+        self._n_k, self._dn_k = shape_functions(_STIFFNESS_POINTS)
+        self._n_m, dn_m = shape_functions(_MASS_POINTS)
         # Arc-length metric |dr0/dxi| at each quadrature point, (n_elements, n_points).
         self._metric_k = np.linalg.norm(np.einsum("ga,eai->egi", self._dn_k, positions), axis=-1)
         self._metric_m = np.linalg.norm(np.einsum("ga,eai->egi", dn_m, positions), axis=-1)
@@ -183,8 +189,10 @@ class BeamElements:
         # (built-in twist and curvature) with a zero offset, then subtract them.
         self._reference_strain = np.zeros((n_elements, 6 * len(_STIFFNESS_POINTS)))
         self._reference_strain = self._strain(positions, rotations, np.arange(n_elements))
-        self._elastic = StrainEnergy(self._strain, self._quadrature_stiffness(), linear_in_positions=True)
-        self.terms = [self._elastic.as_term(), ForceTerm(self._inertial_forces, True, True)]
+        self._elastic = StrainEnergy(self._strain, self._quadrature_stiffness(), linear_in_positions=True,
+                                     jacobian=self._strain_jacobian)
+        self.terms = [self._elastic.as_term(),
+                      ForceTerm(self._inertial_forces, True, True, frame_tangents=self._inertia_tangents)]
 
     # ----- stiffness ----------------------------------------------------
     def _section_stiffness(self):
@@ -238,6 +246,58 @@ class BeamElements:
         strain = np.concatenate([gamma, curvature], axis=-1).reshape(gamma.shape[0], -1)
         return strain - self._reference_strain[element_index]
 
+    def _strain_jacobian(self, positions, rotations, element_index, time_s=0.0):
+        """B = d(strain)/dq (batch, 6 * n_points, 18) in closed form: q the element's node translations and
+        spatial rotation increments (the fe convention), complex-analytic (so its own complex step gives the
+        geometric stiffness exactly).
+
+        With psi_a = log(R_r^T R_a) and w_a = R_r^T (dtheta_a - dtheta_r), dpsi_a = J_l(psi_a)^-1 w_a; the
+        section's material rotation increment is Lambda^T dtheta_r + J_r(psi) dpsi, so
+        dGamma = Lambda^T dr' + skew(Lambda^T r') (Lambda^T dtheta_r + J_r(psi) dpsi) and
+        dK = J_r(psi) dpsi' + D J_r(psi)[dpsi] psi'.
+        """
+        metric = self._metric_k[element_index][..., None]
+        reference, local, psi = self._rotation_field(rotations, self._n_k)
+        psi_prime = np.einsum("ga,bai->bgi", self._dn_k, local) / metric
+        r_prime = np.einsum("ga,bai->bgi", self._dn_k, positions) / metric
+        turn, jacobian = exp_and_right_jacobian(psi)
+        triad_t = np.swapaxes(reference[:, None] @ turn, -1, -2)                       # Lambda^T (b, g, 3, 3)
+        gamma = np.einsum("bgij,bgj->bgi", triad_t, r_prime)
+        # dpsi_a = P_a (dtheta_a - dtheta_r), P_a = J_l(psi_a)^-1 R_r^T for the end nodes
+        end = local[:, ::2]
+        end_hat = skew(end)
+        _, _, c3 = jacobian_derivative_factors(np.sum(end * end, axis=-1))
+        eye = np.eye(3)
+        inverse_left = eye - 0.5 * end_hat + c3[..., None, None] * (end_hat @ end_hat)
+        p_end = inverse_left @ np.swapaxes(reference, -1, -2)[:, None]                 # (b, 2, 3, 3)
+        n_end, dn_end = self._n_k[:, ::2], self._dn_k[:, ::2] / metric                 # (g, 2), (b, g, 2)
+        # A_ga = sum_b N_gb d(dpsi_b)/d(dtheta_a): N_ga P_a at the ends, minus their sum at the middle
+        a_end = np.einsum("ge,beij->bgeij", n_end, p_end)
+        a_prime_end = np.einsum("bge,beij->bgeij", dn_end, p_end)
+        a_all = np.stack([a_end[:, :, 0], -a_end.sum(axis=2), a_end[:, :, 1]], axis=2)         # (b, g, 3, 3, 3)
+        a_prime = np.stack([a_prime_end[:, :, 0], -a_prime_end.sum(axis=2), a_prime_end[:, :, 1]], axis=2)
+        # D J_r(psi)[u] psi' = H u
+        psi_hat = skew(psi)
+        dc1, dc2, _ = jacobian_derivative_factors(np.sum(psi * psi, axis=-1))
+        _, c1, c2 = _jacobian_factors(psi)
+        v_hat = skew(psi_prime)
+        psi_v = np.einsum("bgij,bgj->bgi", psi_hat, psi_prime)
+        psi2_v = np.einsum("bgij,bgj->bgi", psi_hat, psi_v)
+        h = (-2.0 * dc1[..., None, None] * psi_v[..., :, None] * psi[..., None, :] + c1[..., None, None] * v_hat
+             + 2.0 * dc2[..., None, None] * psi2_v[..., :, None] * psi[..., None, :]
+             - c2[..., None, None] * (skew(psi_v) + psi_hat @ v_hat))
+        material_turn = jacobian[:, :, None] @ a_all                                    # J_r A_ga
+        material_turn[:, :, 1] += triad_t                                               # + Lambda^T at the middle node
+        d_gamma_theta = skew(gamma)[:, :, None] @ material_turn
+        d_gamma_x = triad_t[:, :, None] * (self._dn_k[None, :, :, None, None] / metric[..., None, None])
+        d_kappa_theta = jacobian[:, :, None] @ a_prime + h[:, :, None] @ a_all
+        batch, n_points = psi.shape[:2]
+        b = np.zeros((batch, n_points, 2, 3, 3, 2, 3), dtype=np.result_type(d_gamma_theta, d_gamma_x))
+        b[:, :, 0, :, :, 0] = np.moveaxis(d_gamma_x, 2, 3)
+        b[:, :, 0, :, :, 1] = np.moveaxis(d_gamma_theta, 2, 3)
+        b[:, :, 1, :, :, 1] = np.moveaxis(d_kappa_theta, 2, 3)
+        return b.reshape(batch, 6 * n_points, 18)
+
     # ----- inertia ------------------------------------------------------
     def _mass_properties(self, element_index):
         s = self.section
@@ -268,6 +328,81 @@ class BeamElements:
         nodal_moment = np.einsum("ga,bgi->bai", self._n_m, weight * moment)
         return np.concatenate([nodal_force, nodal_moment], axis=-1).reshape(force.shape[0], -1)
 
+    def _inertia_tangents(self, kinematics, element_index):
+        """Exact derivatives of the inertial forces (frame components) with respect to the nodes' frame-relative
+        configuration increments, rates and rate derivatives: {"stiffness", "damping", "mass"}.
+
+        At each mass point the d'Alembert wrench (F, M) of inertia.py depends on the interpolated inertial
+        acceleration A, angular velocity W and acceleration alpha, and on the section triad (its offset rho
+        and inertia J turn with it); A, W, alpha come from the nodes' frame-relative rates through the frame
+        kinematics (A = Lam xddot + 2 Omega x Lam xdot + Omega x (Omega x Lam x), W = Omega + Lam omega,
+        alpha = Lam omegadot + Omega x Lam omega), the triad's spatial increment from the nodal rotation
+        increments as in _strain_jacobian."""
+        triad, omega, alpha, acceleration, _ = self._mass_point_kinematics(kinematics)
+        mass, offset, inertia_cm = self._mass_properties(element_index)
+        force, _ = rigid_mass_wrench(triad, omega, alpha, acceleration, mass, offset, inertia_cm)
+        m = mass[..., None, None]
+        rho = np.einsum("bgij,bgj->bgi", triad, np.broadcast_to(offset, triad.shape[:-1]))
+        inertia = triad @ inertia_cm @ np.swapaxes(triad, -1, -2)
+        rho_hat, w_hat, alpha_hat, f_hat = skew(rho), skew(omega), skew(alpha), skew(force)
+        eye = np.eye(3)
+        df_da = m * eye
+        df_dalpha = -m * rho_hat
+        df_dw = m * (-skew(np.einsum("bgij,bgj->bgi", w_hat, rho)) - w_hat @ rho_hat)
+        df_dtheta = -m * (alpha_hat + w_hat @ w_hat) @ rho_hat
+        j_w = np.einsum("bgij,bgj->bgi", inertia, omega)
+        j_alpha = np.einsum("bgij,bgj->bgi", inertia, alpha)
+        dm_da = m * rho_hat
+        dm_dalpha = inertia - m * rho_hat @ rho_hat
+        dm_dw = rho_hat @ df_dw + w_hat @ inertia - skew(j_w)
+        dm_dtheta = (f_hat @ rho_hat + rho_hat @ df_dtheta - skew(j_alpha) + inertia @ alpha_hat
+                     - w_hat @ skew(j_w) + w_hat @ inertia @ w_hat)
+
+        def wrench(df, dm):
+            df, dm = np.broadcast_arrays(df, dm, triad)[:2]
+            return np.concatenate([df, dm], axis=-2)                                        # (b, g, 6, 3)
+
+        lam = kinematics.frame_orientations                                                 # (b, a, 3, 3)
+        big_omega = skew(kinematics.frame_angular_velocities)                               # (b, a, 3, 3)
+        # spatial increment of the mass-point triad per nodal (inertial) rotation increment
+        reference = kinematics.rotations[:, 1]
+        _, local, psi = self._rotation_field(kinematics.rotations, self._n_m)
+        _, right = exp_and_right_jacobian(psi)
+        end = local[:, ::2]
+        end_hat = skew(end)
+        _, _, c3 = jacobian_derivative_factors(np.sum(end * end, axis=-1))
+        p_end = (eye - 0.5 * end_hat + c3[..., None, None] * (end_hat @ end_hat)) @ np.swapaxes(reference, -1, -2)[:, None]
+        a_end = np.einsum("ge,beij->bgeij", self._n_m[:, ::2], p_end)
+        a_all = np.stack([a_end[:, :, 0], -a_end.sum(axis=2), a_end[:, :, 1]], axis=2)      # (b, g, a, 3, 3)
+        turn = (triad @ right)[:, :, None] @ a_all
+        turn[:, :, 1] += eye
+        n = self._n_m                                                                        # (g, a)
+        per_node = {
+            "stiffness": (wrench(df_da, dm_da)[:, :, None] @ (big_omega @ big_omega @ lam)[:, None],
+                          wrench(df_dtheta, dm_dtheta)[:, :, None] @ turn @ lam[:, None]),
+            "damping": (wrench(df_da, dm_da)[:, :, None] @ (2.0 * big_omega @ lam)[:, None],
+                        (wrench(df_dw, dm_dw)[:, :, None] + wrench(df_dalpha, dm_dalpha)[:, :, None]
+                         @ big_omega[:, None]) @ lam[:, None]),
+            "mass": (wrench(df_da, dm_da)[:, :, None] @ lam[:, None],
+                     wrench(df_dalpha, dm_dalpha)[:, :, None] @ lam[:, None]),
+        }
+        weight = _MASS_WEIGHTS[None, :] * self._metric_m[element_index]                     # (b, g)
+        out = {}
+        for kind, (translation, rotation) in per_node.items():
+            # translation, rotation: (b, g, node b, 6, 3); the rotation blocks already include the
+            # interpolation weights N_gb through `turn`, the others get them here
+            if kind == "stiffness":
+                blocks = np.concatenate([translation * n[None, :, :, None, None], rotation], axis=-1)
+            else:
+                blocks = np.concatenate([translation, rotation], axis=-1) * n[None, :, :, None, None]
+            # node a rows: sum_g w_g N_ga Lam_a^T blocks
+            nodal = np.einsum("bg,ga,bgcij->bacij", weight, n, blocks)                       # (b, a, c, 6, 6)
+            lam_t = np.swapaxes(lam, -1, -2)
+            nodal = np.concatenate([lam_t[:, :, None] @ nodal[..., :3, :], lam_t[:, :, None] @ nodal[..., 3:, :]],
+                                   axis=-2)
+            out[kind] = np.moveaxis(nodal, 2, 3).reshape(nodal.shape[0], 18, 18)
+        return out
+
     # ----- results --------------------------------------------------------
     def section_resultants(self, model, state):
         """Stress resultants at the stiffness points, (n_elements, 2, 6), in section axes.
@@ -296,7 +431,7 @@ class BeamElements:
         objectively, the angular velocity with the shape functions.
         """
         xi = np.broadcast_to(np.asarray(xi, float), kinematics.positions.shape[:1])
-        n, _ = _shape_functions(xi)
+        n, _ = shape_functions(xi)
         reference, local, _ = self._rotation_field(kinematics.rotations, np.zeros((1, 3)))
         psi = np.einsum("ba,bai->bi", n, local)
         triad = reference @ exp_map(psi)
@@ -315,7 +450,7 @@ class BeamElements:
         Work-consistent with the section interpolation (dX = sum N_a dX_a,
         dtheta = sum N_a dtheta_a): node a receives N_a(xi) times each.
         """
-        n, _ = _shape_functions(np.broadcast_to(np.asarray(xi, float), force.shape[:1]))
+        n, _ = shape_functions(np.broadcast_to(np.asarray(xi, float), force.shape[:1]))
         nodal = np.concatenate([n[:, :, None] * force[:, None, :], n[:, :, None] * moment[:, None, :]], axis=-1)
         return nodal.reshape(force.shape[0], -1)
 

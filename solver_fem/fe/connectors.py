@@ -25,7 +25,7 @@ Relative rotations must stay below pi (the logarithm's range).
 import numpy as np
 
 from solver_fem.fe.differentiation import ForceTerm, configuration_jacobian
-from solver_fem.fe.rotations import log_map, rotation_about_axis
+from solver_fem.fe.rotations import jacobian_derivative_factors, log_map, rotation_about_axis, skew
 from solver_fem.fe.strain_energy import StrainEnergy
 
 
@@ -89,7 +89,7 @@ class Connectors:
 
         self.constraints_per_element = int(self.rigid.sum())
         self._elastic = StrainEnergy(self._relative_motion, self.stiffness[:, :, None] * np.eye(6),
-                                     linear_in_positions=True)
+                                     linear_in_positions=True, jacobian=self._relative_motion_jacobian)
         self.terms = [self._elastic.as_term()]
         if np.any(self.damping):
             self.terms.append(ForceTerm(self._damping_forces, uses_rates=True, complex_analytic=False))
@@ -106,6 +106,40 @@ class Connectors:
             relative = rotation_about_axis([1.0, 0.0, 0.0], -self.drive_rate_rad_per_s * time_s) @ relative
         turn = log_map(relative)
         return np.concatenate([gap, turn], axis=-1)
+
+    def _relative_motion_jacobian(self, positions, rotations, element_index, time_s=0.0):
+        """d(d, psi)/dq (batch, 6, 12) in closed form (complex-analytic), q = (dx_a, dtheta_a, dx_b, dtheta_b)
+        spatial increments: with g = p_b - p_a, rho = R offset and dp = dx + dtheta x rho,
+        dd = E_a^T (dp_b - dp_a) + E_a^T skew(g) dtheta_a and dpsi = J_l(psi)^-1 D E_a^T (dtheta_b - dtheta_a)
+        (D the drive's turn, a left factor of E_a^T E_b)."""
+        triad_a = rotations[:, 0] @ self.axes_a[element_index]
+        triad_b = rotations[:, 1] @ self.axes_b[element_index]
+        arm_a = _apply(rotations[:, 0], self.offset_a[element_index])
+        arm_b = _apply(rotations[:, 1], self.offset_b[element_index])
+        gap = positions[:, 1] + arm_b - positions[:, 0] - arm_a
+        triad_a_t = np.swapaxes(triad_a, -1, -2)
+        relative = triad_a_t @ triad_b
+        drive = np.eye(3)
+        if self.drive_rate_rad_per_s:
+            drive = rotation_about_axis([1.0, 0.0, 0.0], -self.drive_rate_rad_per_s * time_s)
+            relative = drive @ relative
+        psi = log_map(relative)
+        psi_hat = skew(psi)
+        _, _, c3 = jacobian_derivative_factors(np.sum(psi * psi, axis=-1))
+        turn = (np.eye(3) - 0.5 * psi_hat + c3[..., None, None] * (psi_hat @ psi_hat)) @ drive @ triad_a_t
+        out = np.zeros(positions.shape[:1] + (6, 12), dtype=np.result_type(positions, rotations))
+        out[:, :3, 0:3] = -triad_a_t
+        out[:, :3, 3:6] = triad_a_t @ (skew(gap) + skew(arm_a))
+        out[:, :3, 6:9] = triad_a_t
+        out[:, :3, 9:12] = -triad_a_t @ skew(arm_b)
+        out[:, 3:, 3:6] = -turn
+        out[:, 3:, 9:12] = turn
+        return out
+
+    def constraint_derivative(self, kinematics, element_index):
+        """d(rigid components)/dq in closed form (batch, n_rigid, 12), q the inertial increments."""
+        return self._relative_motion_jacobian(kinematics.positions, kinematics.rotations, element_index,
+                                              kinematics.time_s)[:, self.rigid]
 
     def _damping_forces(self, kinematics, element_index):
         # Component rates s' = B (V, W) from the inertial velocities; a rigid

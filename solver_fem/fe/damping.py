@@ -22,7 +22,12 @@ class LinearDamping:
         self.damping = np.asarray(damping, float)
         if self.damping.shape != (n_dofs, n_dofs):
             raise ValueError(f"damping must be ({n_dofs}, {n_dofs}) for {n_dofs // 6} nodes, got {self.damping.shape}")
-        self.terms = [ForceTerm(self._forces, uses_rates=True, complex_analytic=True)]
+        self.terms = [ForceTerm(self._forces, uses_rates=True, complex_analytic=True,
+                                frame_tangents=self._tangents)]
+
+    def _tangents(self, kinematics, element_index):
+        # the frame force is C v exactly: no configuration or acceleration dependence
+        return {"damping": np.broadcast_to(self.damping, (element_index.shape[0],) + self.damping.shape)}
 
     def _forces(self, kinematics, element_index):
         batch, n_nodes = kinematics.frame_rates.shape[:2]

@@ -38,13 +38,21 @@ class ForceTerm:
     derivatives; complex_analytic whether a complex step differentiates it.
     tangent, if given, returns the term's exact inertial-frame stiffness
     (batch, n, n) for a term that depends on the configuration only, and is
-    used instead of numerical differentiation.
+    used instead of numerical differentiation. frame_tangents, if given,
+    returns all of a term's exact derivatives at once, already in frame
+    coordinates (the frame components of the force with respect to the
+    frame-relative DOF increments, rates and rate derivatives): a dict with
+    any of "stiffness", "damping", "mass", each (batch, n, n), missing kinds
+    being zero. uses_rate_derivatives=False (with uses_rates) says the term
+    depends on rates but not on their derivatives (no mass contribution).
     """
 
     function: Callable
     uses_rates: bool
     complex_analytic: bool
     tangent: Callable | None = None
+    frame_tangents: Callable | None = None
+    uses_rate_derivatives: bool = True
 
 
 def batched_jacobian(function, n_elements, n_inputs, steps, complex_analytic):

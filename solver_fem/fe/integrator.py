@@ -26,7 +26,7 @@ import numpy as np
 import scipy.linalg as la
 
 from solver_fem.fe.assembly import evaluate
-from solver_fem.fe.newton import ConvergenceError, NewtonSettings, increment_size, solve_saddle_point
+from solver_fem.fe.newton import ConvergenceError, NewtonSettings, SaddlePointFactorization, increment_size
 
 
 @dataclass(frozen=True)
@@ -105,7 +105,7 @@ def integrate(model, state, time_step_s, n_steps, scheme=GeneralizedAlpha(1.0),
     current = state.copy()
     algorithmic = current.accelerations.copy()
     statistics = StepStatistics([], 0)
-    iteration_matrix = constraint_jacobian = None
+    iteration_matrix = factorization = None
     for step in range(n_steps):
         v_n, vdot_n, a_n = current.velocities, current.accelerations, algorithmic
 
@@ -137,9 +137,8 @@ def integrate(model, state, time_step_s, n_steps, scheme=GeneralizedAlpha(1.0),
                 statistics.tangents += 1
                 iteration_matrix = (beta * h * h) * ev.stiffness + (gamma * h) * ev.damping \
                     + ((1.0 - a_m) / (1.0 - a_f)) * ev.mass
-                constraint_jacobian = ev.constraint_jacobian
-            du, dlam_scaled = solve_saddle_point(iteration_matrix, constraint_jacobian,
-                                                 beta * h * h * ev.residual, ev.constraint_values, free)
+                factorization = SaddlePointFactorization(iteration_matrix, ev.constraint_jacobian, free)
+            du, dlam_scaled = factorization.solve(beta * h * h * ev.residual, ev.constraint_values)
             u = u + du
             multipliers = multipliers + dlam_scaled / (beta * h * h)
             size = increment_size(model, du)

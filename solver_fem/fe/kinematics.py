@@ -33,7 +33,9 @@ class ElementKinematics:
     scalar arrays (batch, n_element_scalars); frame_orientations are the
     nodes' frame-to-inertial rotations at time_s; frame_rates (batch,
     n_element_nodes, 6) the node rates relative to their frames, in frame
-    coordinates (for elements defined in the frame, such as LinearDamping).
+    coordinates (for elements defined in the frame, such as LinearDamping),
+    and frame_angular_velocities (batch, n_element_nodes, 3) the frames'
+    inertial angular velocities (for exact tangents); both only with rates.
     """
 
     positions: np.ndarray
@@ -48,6 +50,7 @@ class ElementKinematics:
     frame_orientations: np.ndarray
     time_s: float
     frame_rates: np.ndarray = None
+    frame_angular_velocities: np.ndarray = None
 
 
 def _apply(matrix, vector):
@@ -74,15 +77,22 @@ class FrameBlock:
     def element_dof_count(self):
         return DOFS_PER_NODE * self.positions.shape[1] + self.scalars.shape[1]
 
+    @staticmethod
+    def frame_data(model, time_s):
+        """(orientations, angular velocities, origins) of all the model's frames at time_s, stacked."""
+        return (np.stack([f.orientation(time_s) for f in model.frames]),
+                np.stack([np.asarray(f.angular_velocity_rad_per_s, float) for f in model.frames]),
+                np.stack([np.asarray(f.origin, float) for f in model.frames]))
+
     @classmethod
-    def gather(cls, model, state, group):
+    def gather(cls, model, state, group, frame_data=None):
+        """The group's node states; frame_data (from FrameBlock.frame_data at the state's time) saves
+        recomputing the frames when many groups are gathered at once."""
         nodes = group.node_ids
         node_dofs = model.node_dofs(nodes)
         scalar_dofs = model.scalar_dofs(group.scalar_ids)
         frames = model.node_frames[nodes]
-        orientations = np.stack([f.orientation(state.time_s) for f in model.frames])
-        omegas = np.stack([np.asarray(f.angular_velocity_rad_per_s, float) for f in model.frames])
-        origins = np.stack([np.asarray(f.origin, float) for f in model.frames])
+        orientations, omegas, origins = cls.frame_data(model, state.time_s) if frame_data is None else frame_data
         return cls(
             positions=state.positions[nodes],
             rotations=state.rotations[nodes],
@@ -164,6 +174,7 @@ class FrameBlock:
             frame_orientations=lam,
             time_s=self.time_s,
             frame_rates=rates,
+            frame_angular_velocities=omega_frame,
         )
 
     def to_frame(self, element_index, inertial_forces):

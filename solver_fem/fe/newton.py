@@ -70,16 +70,32 @@ def increment_size(model, increment):
     return max(parts)
 
 
+class SaddlePointFactorization:
+    """The sparse LU of the saddle-point matrix over the free DOFs, kept for reuse (modified Newton)."""
+
+    def __init__(self, iteration_matrix, constraint_jacobian, free):
+        s = iteration_matrix[free][:, free]
+        g = constraint_jacobian[:, free]
+        n_c = g.shape[0]
+        system = sp.bmat([[s, g.T], [g, sp.csr_matrix((n_c, n_c))]], format="csc") if n_c else s.tocsc()
+        self.free = free
+        self.n_dofs = iteration_matrix.shape[0]
+        try:
+            self._lu = spla.splu(system)
+        except RuntimeError as exc:            # exactly singular
+            raise ConvergenceError(f"singular iteration matrix ({exc})", 0, float("nan")) from exc
+
+    def solve(self, residual, constraint_values):
+        """(du over all DOFs, dlambda)."""
+        rhs = -np.concatenate([residual[self.free], constraint_values])
+        solution = self._lu.solve(rhs)
+        if not np.all(np.isfinite(solution)):
+            raise ConvergenceError("singular iteration matrix", 0, float(np.linalg.norm(rhs)))
+        du = np.zeros(self.n_dofs)
+        du[self.free] = solution[: len(self.free)]
+        return du, solution[len(self.free):]
+
+
 def solve_saddle_point(iteration_matrix, constraint_jacobian, residual, constraint_values, free):
     """(du over all DOFs, dlambda) from the saddle-point system restricted to free DOFs."""
-    s = iteration_matrix[free][:, free]
-    g = constraint_jacobian[:, free]
-    n_c = g.shape[0]
-    system = sp.bmat([[s, g.T], [g, sp.csr_matrix((n_c, n_c)) if n_c else None]], format="csc") if n_c else s.tocsc()
-    rhs = -np.concatenate([residual[free], constraint_values])
-    solution = spla.spsolve(system, rhs)
-    if not np.all(np.isfinite(solution)):
-        raise ConvergenceError("singular iteration matrix", 0, float(np.linalg.norm(rhs)))
-    du = np.zeros(iteration_matrix.shape[0])
-    du[free] = solution[: len(free)]
-    return du, solution[len(free):]
+    return SaddlePointFactorization(iteration_matrix, constraint_jacobian, free).solve(residual, constraint_values)

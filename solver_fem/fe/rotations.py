@@ -18,21 +18,25 @@ def cross(a, b):
     """Cross product over the last axis (broadcasting; lighter than numpy.cross)."""
     a1, a2, a3 = a[..., 0], a[..., 1], a[..., 2]
     b1, b2, b3 = b[..., 0], b[..., 1], b[..., 2]
-    return np.stack([a2 * b3 - a3 * b2, a3 * b1 - a1 * b3, a1 * b2 - a2 * b1], axis=-1)
+    first = a2 * b3 - a3 * b2
+    out = np.empty(first.shape + (3,), dtype=first.dtype)
+    out[..., 0] = first
+    out[..., 1] = a3 * b1 - a1 * b3
+    out[..., 2] = a1 * b2 - a2 * b1
+    return out
 
 
 def skew(vector):
     """Cross-product matrix: skew(a) @ b == cross(a, b), shape (..., 3, 3)."""
-    a1, a2, a3 = vector[..., 0], vector[..., 1], vector[..., 2]
-    zero = np.zeros_like(a1)
-    return np.stack(
-        [
-            np.stack([zero, -a3, a2], axis=-1),
-            np.stack([a3, zero, -a1], axis=-1),
-            np.stack([-a2, a1, zero], axis=-1),
-        ],
-        axis=-2,
-    )
+    vector = np.asarray(vector)
+    out = np.zeros(vector.shape[:-1] + (3, 3), dtype=vector.dtype)
+    out[..., 0, 1] = -vector[..., 2]
+    out[..., 0, 2] = vector[..., 1]
+    out[..., 1, 0] = vector[..., 2]
+    out[..., 1, 2] = -vector[..., 0]
+    out[..., 2, 0] = -vector[..., 1]
+    out[..., 2, 1] = vector[..., 0]
+    return out
 
 
 def _even_factors(theta_squared):
@@ -70,14 +74,10 @@ def log_map(rotation):
     """
     trace = rotation[..., 0, 0] + rotation[..., 1, 1] + rotation[..., 2, 2]
     w = 0.5 * np.sqrt(1.0 + trace)
-    axial = np.stack(
-        [
-            rotation[..., 2, 1] - rotation[..., 1, 2],
-            rotation[..., 0, 2] - rotation[..., 2, 0],
-            rotation[..., 1, 0] - rotation[..., 0, 1],
-        ],
-        axis=-1,
-    )
+    axial = np.empty(rotation.shape[:-1], dtype=rotation.dtype)
+    axial[..., 0] = rotation[..., 2, 1] - rotation[..., 1, 2]
+    axial[..., 1] = rotation[..., 0, 2] - rotation[..., 2, 0]
+    axial[..., 2] = rotation[..., 1, 0] - rotation[..., 0, 1]
     v = axial / (4.0 * w[..., None])
     s_squared = np.sum(v * v, axis=-1)
     ratio_squared = s_squared / (w * w)
@@ -115,6 +115,30 @@ def exp_and_right_jacobian(rotation_vector):
     eye = np.broadcast_to(np.eye(3), psi_hat.shape)
     cosc, sinc3, sinc = cosc[..., None, None], sinc3[..., None, None], sinc[..., None, None]
     return eye + sinc * psi_hat + cosc * psi_hat_squared, eye - cosc * psi_hat + sinc3 * psi_hat_squared
+
+
+# The derivative factors below cancel to O(theta^4) relative to their terms; under theta^2 = 1e-2 their
+# 4-term series are exact to ~1e-17 relative (the next term is (theta^2)^4 times ~1e-8), and above it the
+# closed forms lose at most eps / theta^4 ~ 2e-12.
+_DERIVATIVE_SERIES_BELOW_THETA_SQUARED = 1e-2
+
+
+def jacobian_derivative_factors(theta_squared):
+    """(dc1/dt, dc2/dt, c3) with t = theta^2, c1 = (1 - cos t)/t^2 and c2 = (t - sin t)/t^3 the factors of
+    J_r = I - c1 skew(psi) + c2 skew(psi)^2, and c3 = (1 - (theta/2) cot(theta/2)) / theta^2 the factor of the
+    inverse left Jacobian J_l^-1 = I - skew(psi)/2 + c3 skew(psi)^2. Even in theta: complex-analytic."""
+    t = theta_squared
+    small = np.abs(t) < _DERIVATIVE_SERIES_BELOW_THETA_SQUARED
+    safe = np.where(small, 1.0, t)
+    theta = np.sqrt(safe)
+    sin, cos = np.sin(theta), np.cos(theta)
+    dc1 = np.where(small, -1.0 / 24.0 + t / 360.0 - t * t / 13440.0 + t**3 / 907200.0,
+                   (theta * sin - 2.0 * (1.0 - cos)) / (2.0 * safe * safe))
+    dc2 = np.where(small, -1.0 / 120.0 + t / 2520.0 - t * t / 120960.0 + t**3 / 9979200.0,
+                   ((1.0 - cos) * theta - 3.0 * (theta - sin)) / (2.0 * safe * safe * theta))
+    c3 = np.where(small, 1.0 / 12.0 + t / 720.0 + t * t / 30240.0 + t**3 / 1209600.0,
+                  1.0 / safe - (1.0 + cos) / (2.0 * theta * sin))
+    return dc1, dc2, c3
 
 
 def rotation_about_axis(axis, angle_rad):

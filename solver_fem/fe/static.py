@@ -36,7 +36,7 @@ def solve_static(model, state=None, load_steps=1, settings=NewtonSettings()):
         for group in loads:
             group.load_factor = step / load_steps
         for iteration in range(1, settings.max_iterations + 1):
-            ev = evaluate(model, state)
+            ev = evaluate(model, state, kinds=("stiffness",))
             du, dlam = solve_saddle_point(ev.stiffness, ev.constraint_jacobian, ev.residual,
                                           ev.constraint_values, free)
             scale = _rotation_limited_scale(model, du, settings.max_rotation_increment_rad)

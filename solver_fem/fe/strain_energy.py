@@ -19,16 +19,22 @@ translation-translation block and its rotation-translation block is the
 transpose of the translation-rotation block (mixed second derivatives of
 sigma . s commute), so only the rotational directions are differenced:
 half the work.
+
+An element that supplies B in closed form (the beam) skips the complex step
+of the strain in the force, and its geometric part is a complex step of that
+B^T sigma: exact, like the material part.
 """
 
 import numpy as np
 
 from solver_fem.fe.differentiation import (
+    COMPLEX_STEP,
     RELATIVE_STEP,
     ForceTerm,
     configuration_jacobian,
     perturb_configuration,
 )
+from solver_fem.fe.rotations import skew
 
 
 def _steps(positions, n_dirs):
@@ -44,19 +50,25 @@ class StrainEnergy:
     """U = 1/2 s^T C s for strains s = strain(positions, rotations, element_index, time_s).
 
     stiffness: (n_elements, n_strains, n_strains), symmetric;
-    linear_in_positions: the strains are linear in the node positions.
+    linear_in_positions: the strains are linear in the node positions;
+    jacobian: optionally B = ds/dq in closed form, same arguments, complex-analytic. It replaces the complex
+    step of the strain (one evaluation instead of one per DOF), and the geometric stiffness becomes a complex
+    step of B^T sigma itself (exact, instead of a central difference).
     """
 
-    def __init__(self, strain, stiffness, linear_in_positions=False):
+    def __init__(self, strain, stiffness, linear_in_positions=False, jacobian=None):
         self.strain = strain
         self.stiffness = np.asarray(stiffness, float)
         self.linear_in_positions = linear_in_positions
+        self.closed_form_jacobian = jacobian
 
     def energy(self, kinematics, element_index):
         s = self.strain(kinematics.positions, kinematics.rotations, element_index, kinematics.time_s).real
         return 0.5 * np.einsum("bi,bij,bj->b", s, self.stiffness[element_index], s)
 
     def _jacobian(self, positions, rotations, element_index, time_s):
+        if self.closed_form_jacobian is not None:
+            return self.closed_form_jacobian(positions, rotations, element_index, time_s)
         return configuration_jacobian(self.strain, positions, rotations, element_index, time_s)
 
     def force(self, kinematics, element_index):
@@ -90,7 +102,16 @@ class StrainEnergy:
             b_moved = self._jacobian(*moved, repeated_index, time_s)
             return np.einsum("bsi,bs->bi", b_moved, repeated_stress)
 
-        difference = (stressed_b(1.0) - stressed_b(-1.0)) / (2.0 * steps[:, differenced].reshape(-1, 1))
+        if self.closed_form_jacobian is not None:
+            # complex step of B^T sigma: exp(skew(i h e)) = I + i h skew(e) exactly to rounding
+            directions = np.tile(np.eye(n_dirs)[differenced], (batch, 1)) * (1j * COMPLEX_STEP)
+            moved = (np.repeat(positions, n_diff, axis=0) + directions.reshape(-1, n_nodes, 6)[..., :3],
+                     np.repeat(rotations, n_diff, axis=0)
+                     + skew(directions.reshape(-1, n_nodes, 6)[..., 3:]) @ np.repeat(rotations, n_diff, axis=0))
+            b_moved = self.closed_form_jacobian(*moved, repeated_index, time_s)
+            difference = np.einsum("bsi,bs->bi", b_moved, repeated_stress).imag / COMPLEX_STEP
+        else:
+            difference = (stressed_b(1.0) - stressed_b(-1.0)) / (2.0 * steps[:, differenced].reshape(-1, 1))
         geometric = np.zeros((batch, n_dirs, n_dirs))
         geometric[:, :, differenced] = difference.reshape(batch, n_diff, n_dirs).transpose(0, 2, 1)
         if self.linear_in_positions:
