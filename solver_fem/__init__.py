@@ -1,11 +1,11 @@
 """solver_fem: the RCAS style analysis (explicit multibody rotor, time-domain trim, numerical linearization).
 
 Entry point: analyze(case) -> cases.results.Result. Reads top-down:
-fe_rotor (the rotor and airframe assembled from solver_fem.fe elements, the
-lifting line as an element group, the explicit coordinates), aero (lifting
-line), pitch_link (geometry), damping (rotor structural damping), trim
-(predictor + fe generalized-alpha march + collective controller), stability
-(tangents at azimuth stations, explicit coordinates, MBC, averaging, eigen,
+fe_rotor (the rotor and airframe assembled from solver_fem.fe elements by the builders rotor_layout,
+rotor_bodies, elastic_blades, rotor_joints, pitch_control, lifting_line and airframe; the explicit coordinates
+in rotor_coordinates, the named quantities in blade_measures), aero (section loads), pitch_link (geometry),
+damping (rotor structural damping), trim (predictor + fe generalized-alpha march + collective controller, or
+the vacuum equilibrium), stability (tangents at azimuth stations, explicit coordinates, MBC, averaging, eigen,
 Floquet), mbc (multiblade transform).
 """
 
@@ -17,50 +17,62 @@ import time
 import numpy as np
 
 from cases import SubCase, UnsupportedFeature
-from cases.results import Result, coordinate_names, make_result, root_rows
+from cases.results import ELASTIC_TRIM_COLUMNS, Result, coordinate_names, make_result, root_rows
 
 SOLVER = "fem"
+
+
+def _trim_row(held, case: SubCase, speed_kt: float, trim) -> dict:
+    row = {
+        "speed_kt": speed_kt,
+        "status": trim.status,
+        "commanded_collective_deg": math.degrees(trim.collective_rad),
+        "pitch_075_deg": math.degrees(trim.pitch_075_rad),
+        "thrust_lb": trim.thrust_lb,
+        "torque_residual_in_lb": trim.torque_residual_in_lb,
+        "inflow_ft_per_s": trim.inflow_in_per_s / 12.0,
+        "periodicity_residual": trim.periodicity_residual,
+        "revolutions": trim.revolutions,
+        "predictor_collective_deg": math.degrees(trim.predictor_collective_rad),
+        "linearization_step_check": float("nan"),
+    }
+    if case.model.rotor.blade_model == "elastic":
+        from solver_fem.blade_measures import steady_elastic_measures
+
+        row.update(steady_elastic_measures(held, trim.states[0]) if trim.converged
+                   else {name: float("nan") for name in ELASTIC_TRIM_COLUMNS})
+    return row
 
 
 def analyze(case: SubCase) -> Result:
     """Trim and stability of one sub-case at all of its airspeeds."""
     from solver_fem.fe_rotor import build_fe_rotor
     from solver_fem.stability import analyze_stability, match_floquet
-    from solver_fem.trim import zero_torque_trim
+    from solver_fem.trim import vacuum_equilibrium, zero_torque_trim
 
     started = time.perf_counter()
-    held = build_fe_rotor(case, airframe="held")   # raises UnsupportedFeature outside the rigid-rotor scope
+    held = build_fe_rotor(case, airframe="held")   # raises UnsupportedFeature outside solver_fem's scope
     free = build_fe_rotor(case)
     names = coordinate_names(case)
+    vacuum = case.model.aero.loads == "none"
     eigen_rows, trim_rows = [], []
     period = 2.0 * math.pi / free.omega_rad_per_s
     previous = None
-    for speed in case.model.operating.speeds_kt:
-        trim = zero_torque_trim(held, case, float(speed), warm=previous)
-        row = {
-            "speed_kt": float(speed),
-            "status": trim.status,
-            "commanded_collective_deg": math.degrees(trim.collective_rad),
-            "pitch_075_deg": math.degrees(trim.pitch_075_rad),
-            "thrust_lb": trim.thrust_lb,
-            "torque_residual_in_lb": trim.torque_residual_in_lb,
-            "inflow_ft_per_s": trim.inflow_in_per_s / 12.0,
-            "periodicity_residual": trim.periodicity_residual,
-            "revolutions": trim.revolutions,
-            "predictor_collective_deg": math.degrees(trim.predictor_collective_rad),
-            "linearization_step_check": float("nan"),
-        }
+    for speed in map(float, case.model.operating.speeds_kt):
+        trim = (vacuum_equilibrium(held, case, speed) if vacuum
+                else zero_torque_trim(held, case, speed, warm=previous))
+        row = _trim_row(held, case, speed, trim)
         if trim.converged:
             previous = trim
             try:
-                result = analyze_stability(held, free, case, trim, names, float(speed))
+                result = analyze_stability(held, free, case, trim, names, speed, aero=not vacuum)
             except (ArithmeticError, np.linalg.LinAlgError) as exc:
                 row["status"] = f"failed: stability ({exc})"
             else:
                 row["linearization_step_check"] = result.step_check
                 rows = root_rows(result.eigenvalues, result.shapes, names)
                 for r in rows:
-                    r["speed_kt"] = float(speed)
+                    r["speed_kt"] = speed
                     if result.floquet_exponents is not None:
                         f = match_floquet(complex(r["real_per_s"], r["imag_rad_per_s"]), result.floquet_exponents,
                                           period)

@@ -49,7 +49,9 @@ class LiftingLine:
         u_p = np.sum(w * normal_dir, axis=-1)       # flow up through the chord line (positive angle of attack)
         speed_sq = u_t * u_t + u_p * u_p
         speed = np.sqrt(speed_sq)
-        alpha = np.arctan2(u_p, u_t)
+        # atan2(u_p, u_t) by the half-angle identity, which is complex-analytic (the element groups are
+        # differentiated by complex step); it holds everywhere but on reversed flow (u_t < 0, u_p = 0)
+        alpha = 2.0 * np.arctan(u_p / (speed + u_t))
         cl = self.lift_slope_per_rad * alpha
         q_c = 0.5 * density * self.chord_in * speed
         lift_dir_times_speed = u_t[..., None] * normal_dir + u_p[..., None] * chord_dir  # (lift unit) * speed

@@ -44,7 +44,7 @@ def rotor_damping(rotor: FeRotor, state: fe.State, zeta: float):
         free = m.free_dofs
         g = ev.constraint_jacobian[:, free].toarray()
         vac.multipliers = vac.multipliers + np.linalg.lstsq(g.T, -ev.residual[free], rcond=None)[0]
-        ev = fe.evaluate(m, vac)
+        ev = fe.evaluate(m, vac, kinds=("stiffness", "mass"))
         basis = rotor.independent_basis(vac, ev.constraint_jacobian, gimbal_in_hub_axes=True)
         mass = basis.T @ ev.mass.toarray() @ basis
         stiff = basis.T @ ev.stiffness.toarray() @ basis

@@ -69,17 +69,38 @@ def full_inverse(n_fixed: int, blade_count: int, dofs_per_blade: int, psi: float
     return t
 
 
+def _times_transform(matrix, n_fixed, blade_count, dofs_per_blade, blades, keep_fixed):
+    """matrix @ T for T with `blades` (N x N, rows k, columns 0, 1c, ...) on every blade DOF: the blade-major
+    columns are mixed over the blade index by reshaping (no dense T)."""
+    n = matrix.shape[0]
+    blade = matrix[:, n_fixed:].reshape(n, blade_count, dofs_per_blade)   # (rows, blade k, blade DOF d)
+    mixed = np.einsum("ikd,kj->idj", blade, blades).reshape(n, blade_count * dofs_per_blade)
+    fixed = matrix[:, :n_fixed] if keep_fixed else np.zeros((n, n_fixed))
+    return np.concatenate([fixed, mixed], axis=1)
+
+
+def _inverse_times(matrix, n_fixed, blade_count, dofs_per_blade, psi):
+    """T^-1 @ matrix: the forward multiblade sums over the blade-major rows, DOF-major rows out."""
+    forward = multiblade_from_blades(blade_count, psi)
+    blade = matrix[n_fixed:].reshape(blade_count, dofs_per_blade, matrix.shape[1])
+    mixed = np.einsum("jk,kdi->dji", forward, blade).reshape(blade_count * dofs_per_blade, matrix.shape[1])
+    return np.concatenate([matrix[:n_fixed], mixed], axis=0)
+
+
 def transform_matrices(mass, damping, stiffness, n_fixed, blade_count, dofs_per_blade, psi, omega):
     """Fixed-frame (M, C, K) from rotating-frame ones at azimuth psi, rotor speed omega (rad/s).
 
     With x = T(psi) z and psi' = omega: x' = T z' + omega T_psi z and
-    x'' = T z'' + 2 omega T_psi z' + omega^2 T_psipsi z, premultiplied by T^-1.
+    x'' = T z'' + 2 omega T_psi z' + omega^2 T_psipsi z, premultiplied by T^-1 (each blade coordinate mixes
+    only with the same coordinate of the other blades, so T is applied by reshaping, never formed).
     """
-    t0 = full_transform(n_fixed, blade_count, dofs_per_blade, psi, 0)
-    t1 = omega * full_transform(n_fixed, blade_count, dofs_per_blade, psi, 1)
-    t2 = omega**2 * full_transform(n_fixed, blade_count, dofs_per_blade, psi, 2)
-    inv = full_inverse(n_fixed, blade_count, dofs_per_blade, psi)
-    m = inv @ mass @ t0
-    c = inv @ (damping @ t0 + 2.0 * mass @ t1)
-    k = inv @ (stiffness @ t0 + damping @ t1 + mass @ t2)
+    shape = (n_fixed, blade_count, dofs_per_blade)
+
+    def times(matrix, order):
+        columns = blade_to_multiblade_columns(blade_count, psi, order) * omega**order
+        return _times_transform(np.asarray(matrix), *shape, columns, order == 0)
+
+    m = _inverse_times(times(mass, 0), *shape, psi)
+    c = _inverse_times(times(damping, 0) + 2.0 * times(mass, 1), *shape, psi)
+    k = _inverse_times(times(stiffness, 0) + times(damping, 1) + times(mass, 2), *shape, psi)
     return m, c, k

@@ -23,14 +23,17 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg as la
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
 
 import solver_fem.fe as fe
 from cases.loader import SubCase
 from cases.results import multiblade_parts, parse_coordinate
-from solver_fem import mbc
+from solver_fem import blade_measures, mbc
 from solver_fem.damping import rotor_damping
 from solver_fem.fe.rotations import skew
 from solver_fem.fe_rotor import FeRotor, stability_state
+from solver_fem.rotor_coordinates import ConstraintSystem
 from solver_fem.trim import TrimResult, set_flight
 
 TIME_STEP_FRACTION = 1e-4
@@ -38,9 +41,31 @@ TIME_STEP_FRACTION = 1e-4
 truncation (Omega dt)^2 / 12 ~ 1e-9, rounding of the second difference eps / (Omega dt)^2 ~ 2e-8 relative."""
 
 SAME_STATE_TOLERANCE = 1e-10
-"""Largest difference (in, rad, rates over Omega, relative loads) between two station states for which the
-tangents of all but the driven joints are reused: a difference of this size changes the matrices by ~1e-10
-of their size, far below the linearization's own error (~1e-8, the tangent check)."""
+"""Largest difference (in, rad) between two station configurations for which the tangents of all but the
+driven joints are reused: a difference of this size changes the matrices by ~1e-10 of their size, far below
+the linearization's own error (~1e-8, the tangent check)."""
+
+SAME_LOADS_TOLERANCE = 1e-8
+"""Largest relative difference of the constraint loads for that reuse: the march reproduces the steady
+loads to ~3e-10 of the largest (the clamps' centrifugal ~1e3 lb), which this bounds with margin."""
+
+REST_RATE_TOLERANCE = (1e-6, 1e-4)
+"""Largest rates over Omega and rate derivatives over Omega^2 (in or rad) of a state counted as at rest in
+its frame. The march converges its increments to about 1e-8 in per step, which leaves rate noise of ~1e-8 /
+(gamma h) ~ 2e-7 Omega and rate-derivative noise of ~1e-8 / (beta h^2) ~ 4e-6 Omega^2 (measured 3e-9 and
+1.6e-6 on the elastic rotor); rates this small change the tangents through their gyroscopic and Coriolis
+products by (v / (Omega L)) ~ 2e-8 relative."""
+
+ELASTIC_EIGEN_LIMIT_HZ = 1000.0
+"""The elastic rotor's eigen table lists its roots up to 1 kHz. That holds, with margin, every blade mode a
+modal model keeps (the paper's 3 flap, 2 lag, 1 torsion: the third flap is the highest, ~600 Hz at 742 RPM)
+and all rotor and airframe modes of the paper's figures; above it lie hundreds of stiff beam modes (axial,
+shear, high bending, tens of kHz) that no comparison uses, and whose dense eigen-analysis would cost most of
+the run (a 900-square nonsymmetric eigenproblem)."""
+
+EIGEN_ROOTS_FIRST_REQUEST = 60
+"""Roots asked of the Arnoldi iteration first (doubled until one beyond the limit is found): ~2 x the ~30
+roots the elastic Fig. 7 rotor has below the limit."""
 
 STEP_CHECK_LIMIT = 1e-4
 """Largest relative difference accepted between the assembled tangent (applied to a direction) and a
@@ -67,31 +92,32 @@ def _shifted(state: fe.State, dt: float) -> fe.State:
 
 
 def _rate_transport(model, state):
-    """fe's rate-transport terms (-skew(omega_0), -skew(alpha_0) on rotational blocks): zero at rest in a frame."""
+    """fe's rate-transport terms (-skew(omega_0), -skew(alpha_0) on rotational blocks, sparse): zero at rest in
+    a frame."""
     n = model.n_dofs
     rot = model.node_dofs(np.arange(model.n_nodes))[:, 3:]
-    w, a = np.zeros((n, n)), np.zeros((n, n))
-    w[rot[:, :, None], rot[:, None, :]] = -skew(state.velocities[rot])
-    a[rot[:, :, None], rot[:, None, :]] = -skew(state.accelerations[rot])
+    rows = np.broadcast_to(rot[:, :, None], (rot.shape[0], 3, 3)).ravel()
+    cols = np.broadcast_to(rot[:, None, :], (rot.shape[0], 3, 3)).ravel()
+    w = sp.csr_matrix((-skew(state.velocities[rot]).ravel(), (rows, cols)), shape=(n, n))
+    a = sp.csr_matrix((-skew(state.accelerations[rot]).ravel(), (rows, cols)), shape=(n, n))
     return w, a
 
 
 @dataclass
 class Tangents:
-    """Assembled M, C, K (dense, all DOFs) and G of the free model at one state."""
+    """Assembled M, C, K and G (sparse, all DOFs) of the free model at one state."""
 
-    mass: np.ndarray
-    damping: np.ndarray
-    stiffness: np.ndarray
-    constraint_jacobian: np.ndarray
+    mass: sp.csr_matrix
+    damping: sp.csr_matrix
+    stiffness: sp.csr_matrix
+    constraint_jacobian: sp.csr_matrix
     state: fe.State
     _drive: list | None = None
 
     @classmethod
     def assembled(cls, rotor: FeRotor, state: fe.State) -> "Tangents":
         ev = fe.evaluate(rotor.model, state)
-        return cls(ev.mass.toarray(), ev.damping.toarray(), ev.stiffness.toarray(),
-                   ev.constraint_jacobian.toarray(), state)
+        return cls(ev.mass, ev.damping, ev.stiffness, ev.constraint_jacobian, state)
 
     def moved_in_time(self, rotor: FeRotor, state: fe.State) -> "Tangents | None":
         """The tangents at a state that differs from this one only in time, or None if it differs otherwise.
@@ -100,13 +126,12 @@ class Tangents:
         constraint but the driven shaft joints, every element sees the same thing except those joints
         (the only ones across frames, explicitly time-dependent): their contribution is re-assembled, the
         rest kept. Otherwise None (assemble everything)."""
-        drive_rows = 0 if rotor.drive_model is None else rotor.drive_model.n_constraints
-        # "the same" to the rounding level of the march (its steps reproduce a steady state to ~1e-15)
+        drive_rows = 0 if rotor.drive is None else rotor.drive.n_constraints
         if not _only_time_differs(rotor, state, self.state):
             return None
         rest_now, rest_then = state.multipliers[drive_rows:], self.state.multipliers[drive_rows:]
         if (np.abs(rest_now - rest_then).max(initial=0.0)
-                > SAME_STATE_TOLERANCE * max(np.abs(rest_then).max(initial=0.0), 1.0)):
+                > SAME_LOADS_TOLERANCE * max(np.abs(rest_then).max(initial=0.0), 1.0)):
             return None
         if self._drive is None:
             self._drive = rotor.drive_tangents(self.state)
@@ -116,19 +141,45 @@ class Tangents:
                         rotor.constraint_jacobian_at(state, self.constraint_jacobian), state)
 
 
+def _at_rest(rotor: FeRotor, state: fe.State) -> bool:
+    """Rates and rate derivatives below REST_RATE_TOLERANCE (the march's noise)."""
+    omega = rotor.omega_rad_per_s
+    return (np.abs(state.velocities).max(initial=0.0) / omega < REST_RATE_TOLERANCE[0]
+            and np.abs(state.accelerations).max(initial=0.0) / omega**2 < REST_RATE_TOLERANCE[1])
+
+
 def _only_time_differs(rotor: FeRotor, state: fe.State, other: fe.State) -> bool:
     """Both states at rest in their frames with the same configuration (to SAME_STATE_TOLERANCE)."""
-    omega = rotor.omega_rad_per_s
-    rates = [np.abs(x).max(initial=0.0) for x in (state.velocities / omega, other.velocities / omega,
-                                                  state.accelerations / omega**2, other.accelerations / omega**2)]
-    return (max(rates) < SAME_STATE_TOLERANCE
+    return (_at_rest(rotor, state) and _at_rest(rotor, other)
             and np.abs(state.positions - other.positions).max() < SAME_STATE_TOLERANCE
             and np.abs(state.rotations - other.rotations).max() < SAME_STATE_TOLERANCE
             and np.abs(state.scalars - other.scalars).max(initial=0.0) < SAME_STATE_TOLERANCE)
 
 
-def reduced_matrices(rotor: FeRotor, state: fe.State, damping_z=None, evaluation=None):
-    """(M_z, C_z, K_z) over the explicit coordinates at a state of the free model (see module docstring)."""
+def _rotor_damping_terms(rotor: FeRotor, state: fe.State, damping_z: np.ndarray):
+    """(C, K) contributions of the rotor damping in z: T_r C_r T_r^T and T_r C_r T_r'^T, with T_r the gimbal's
+    rotation into shaft axes (identity on the blade coordinates), placed after the airframe coordinates."""
+    psi = rotor.rotation * rotor.omega_rad_per_s * state.time_s
+    c, s_ = math.cos(psi), math.sin(psi)
+    turn = np.array([[c, -s_], [s_, c]])
+    turn_rate = rotor.rotation * rotor.omega_rad_per_s * np.array([[-s_, -c], [c, -s_]])
+    left = damping_z.copy()
+    left[:2] = turn @ damping_z[:2]                      # T_r C_r
+    damping = left.copy()
+    damping[:, :2] = left[:, :2] @ turn.T                # T_r C_r T_r^T
+    stiffness = np.zeros_like(damping_z)
+    stiffness[:, :2] = left[:, :2] @ turn_rate.T         # T_r C_r T_r'^T (T_r' is zero off the gimbal block)
+    return damping, stiffness
+
+
+def reduced_matrices(rotor: FeRotor, state: fe.State, damping_z=None, evaluation=None, blade_basis=None):
+    """(M_z, C_z, K_z, T) over the explicit coordinates at a state of the free model (see module docstring).
+
+    Only the airframe and gimbal columns of T depend on time (the blade columns move blade nodes alone,
+    relative to a hub and shaft at rest, through constraints that do not involve time): their time
+    derivatives come from central differences, the blade columns' are zero. blade_basis (sparse), the blade
+    columns of T at a state with the same frame-relative configuration at rest, is reused (it is the same).
+    T is returned sparse."""
     ev = Tangents.assembled(rotor, state) if evaluation is None else evaluation
     mass, damp, stiff = ev.mass, ev.damping, ev.stiffness
     m = rotor.model
@@ -136,42 +187,73 @@ def reduced_matrices(rotor: FeRotor, state: fe.State, damping_z=None, evaluation
     stiff = stiff + damp @ w + mass @ a
     damp = damp + mass @ w
     dt = TIME_STEP_FRACTION / rotor.omega_rad_per_s
-    t0 = rotor.independent_basis(state, ev.constraint_jacobian)
+    lead = rotor.n_airframe + 2
     later, earlier = _shifted(state, dt), _shifted(state, -dt)
-    if np.any(state.velocities) or np.any(state.accelerations):
-        tp, tm = rotor.independent_basis(later), rotor.independent_basis(earlier)
-    else:   # at rest in the frames: only the driven joints' rows and the coordinate rows change with time
-        tp = rotor.independent_basis(later, rotor.constraint_jacobian_at(later, ev.constraint_jacobian))
-        tm = rotor.independent_basis(earlier, rotor.constraint_jacobian_at(earlier, ev.constraint_jacobian))
-    t1 = (tp - tm) / (2 * dt)
-    t2 = (tp - 2 * t0 + tm) / (dt * dt)
-    mz = t0.T @ mass @ t0
-    cz = t0.T @ (damp @ t0 + 2 * mass @ t1)
-    kz = t0.T @ (stiff @ t0 + damp @ t1 + mass @ t2)
+    n_z = rotor.n_coordinates
+    if _at_rest(rotor, state):
+        # [G; S] T = [0; I]: only the driven joints' rows of G and the gimbal rows of S change with time, and
+        # only the airframe and gimbal columns of T feel it, so T' = -[G; S]^-1 [G; S]' T and
+        # T'' = -[G; S]^-1 ([G; S]'' T + 2 [G; S]' T') on those columns, [G; S]' and [G; S]'' by central
+        # differences of those rows in time
+        system = ConstraintSystem(rotor, state, ev.constraint_jacobian)
+        if blade_basis is None:
+            basis = sp.csc_matrix(system.basis())
+        else:
+            basis = sp.hstack([sp.csc_matrix(system.basis(np.arange(lead))), blade_basis], format="csc")
+        later_system = ConstraintSystem(rotor, later, rotor.constraint_jacobian_at(later, ev.constraint_jacobian),
+                                        factorize=False)
+        earlier_system = ConstraintSystem(rotor, earlier,
+                                          rotor.constraint_jacobian_at(earlier, ev.constraint_jacobian),
+                                          factorize=False)
+        first = (later_system.matrix - earlier_system.matrix) / (2 * dt)
+        second = (later_system.matrix - 2 * system.matrix + earlier_system.matrix) / (dt * dt)
+        now = basis[:, :lead].toarray()
+        free = system.free
+        rate_lead = system.solve(-(first @ now[free]))
+        acceleration_lead = system.solve(-(second @ now[free] + 2 * (first @ rate_lead[free])))
+    else:
+        basis = sp.csc_matrix(rotor.independent_basis(state, ev.constraint_jacobian))
+        lead = n_z
+        tp = rotor.independent_basis(later)
+        tm = rotor.independent_basis(earlier)
+        rate_lead = (tp - tm) / (2 * dt)
+        acceleration_lead = (tp - 2 * basis.toarray() + tm) / (dt * dt)
+
+    def padded(block):
+        return sp.hstack([sp.csc_matrix(block), sp.csc_matrix((block.shape[0], n_z - lead))], format="csc")
+
+    rate, acceleration = padded(rate_lead), padded(acceleration_lead)
+    mz = (basis.T @ (mass @ basis)).toarray()
+    cz = (basis.T @ (damp @ basis + 2 * (mass @ rate))).toarray()
+    kz = (basis.T @ (stiff @ basis + damp @ rate + mass @ acceleration)).toarray()
     if damping_z is not None:
-        na = rotor.n_airframe
-        psi = rotor.rotation * rotor.omega_rad_per_s * state.time_s
-        c, s_ = math.cos(psi), math.sin(psi)
-        w_ = rotor.rotation * rotor.omega_rad_per_s
-        n_r = damping_z.shape[0]
-        tr = np.eye(n_r)
-        tr[:2, :2] = [[c, -s_], [s_, c]]
-        trd = np.zeros((n_r, n_r))
-        trd[:2, :2] = w_ * np.array([[-s_, -c], [c, -s_]])
-        r = slice(na, na + n_r)
-        cz[r, r] += tr @ damping_z @ tr.T
-        kz[r, r] += tr @ damping_z @ trd.T
-    return mz, cz, kz
+        c_r, k_r = _rotor_damping_terms(rotor, state, damping_z)
+        r = slice(rotor.n_airframe, rotor.n_airframe + damping_z.shape[0])
+        cz[r, r] += c_r
+        kz[r, r] += k_r
+    return mz, cz, kz, basis
 
 
-def named_projection(rotor: FeRotor, state: fe.State, coordinate_names):
-    """Matrix from fixed-frame (MBC) coordinates to the named coordinates of cases.results."""
+def named_projection(rotor: FeRotor, state: fe.State, coordinate_names, basis=None):
+    """Matrix from fixed-frame (MBC) coordinates to the named coordinates of cases.results.
+
+    Blade quantities (solver_fem.blade_measures) are linear functionals of the DOF increment; through the
+    basis T (p = T z, default: the state's) their sensitivities to blade 0's coordinates follow, the same on
+    every blade, so a quantity's multiblade part j is sum over blade coordinates d of sensitivity_d z_(d, j)."""
     n = rotor.n_coordinates
     na, nb, nblades = rotor.n_airframe, rotor.dofs_per_blade, rotor.blade_count
     parts = multiblade_parts(nblades)
-    d = rotor.blade_measure_sensitivity(state, 0) if nb else np.zeros((3, 0))
+    coordinates = [parse_coordinate(name) for name in coordinate_names]
+    quantities = list(dict.fromkeys(c.quantity for c in coordinates if c.kind == "blade"))
+    sensitivity = np.zeros((len(quantities), nb))
+    if quantities and nb:
+        basis = rotor.independent_basis(state) if basis is None else basis
+        first = na + 2
+        blade0 = basis[:, first : first + nb]
+        blade0 = blade0.toarray() if sp.issparse(blade0) else blade0
+        sensitivity = blade_measures.measure_rows(rotor, state, 0, quantities) @ blade0
     rows = []
-    for coordinate in map(parse_coordinate, coordinate_names):
+    for coordinate in coordinates:
         row = np.zeros(n)
         if coordinate.kind == "airframe":
             row[rotor.airframe_names.index(coordinate.name)] = 1.0
@@ -180,12 +262,41 @@ def named_projection(rotor: FeRotor, state: fe.State, coordinate_names):
         elif coordinate.name == "gimbal_1s":
             row[na + 1] = -float(rotor.rotation)
         else:
-            measure = ("flap", "lag", "pitch").index(coordinate.quantity)
             j = parts.index(coordinate.part)
-            for dof in range(nb):
-                row[na + 2 + dof * nblades + j] = d[measure, dof]
+            row[na + 2 + np.arange(nb) * nblades + j] = sensitivity[quantities.index(coordinate.quantity)]
         rows.append(row)
     return np.array(rows)
+
+
+def eigen_roots(mass, damping, stiffness, frequency_limit_hz=None):
+    """(eigenvalues, displacement parts of the eigenvectors) of M x'' + C x' + K x = 0.
+
+    Without a limit: every root, from the dense first-order form. With one: every root of magnitude up to
+    2 pi frequency_limit_hz, by shift-invert Arnoldi about zero on the same first-order operator (its inverse
+    needs only an LU of K: A^-1 [u; w] = [-K^-1 (C u + M w); u]), asking for more roots until one beyond the
+    limit has been found."""
+    n = mass.shape[0]
+    if frequency_limit_hz is None or 2 * n <= 2 * EIGEN_ROOTS_FIRST_REQUEST:
+        values, vectors = np.linalg.eig(state_space(mass, damping, stiffness))
+        keep = (np.ones(values.size, dtype=bool) if frequency_limit_hz is None
+                else np.abs(values) <= 2 * math.pi * frequency_limit_hz)
+        return values[keep], vectors[:n, keep]
+    lu = la.lu_factor(stiffness)
+
+    def inverse(x):
+        u, w = x[:n], x[n:]
+        return np.concatenate([-la.lu_solve(lu, damping @ u + mass @ w), u])
+
+    operator = spla.LinearOperator((2 * n, 2 * n), matvec=inverse, dtype=float)
+    limit = 2 * math.pi * frequency_limit_hz
+    wanted = EIGEN_ROOTS_FIRST_REQUEST
+    while True:
+        inverse_values, vectors = spla.eigs(operator, k=min(wanted, 2 * n - 2), which="LM")
+        values = 1.0 / inverse_values
+        if np.abs(values).max() > limit or wanted >= 2 * n - 2:
+            keep = np.abs(values) <= limit
+            return values[keep], vectors[:n, keep]
+        wanted *= 2
 
 
 def state_space(mass, damping, stiffness):
@@ -195,9 +306,10 @@ def state_space(mass, damping, stiffness):
     return np.block([[np.zeros((n, n)), np.eye(n)], [-minv_k, -minv_c]])
 
 
-def tangent_step_check(rotor: FeRotor, state: fe.State, evaluation) -> float:
+def tangent_step_check(rotor: FeRotor, state: fe.State, evaluation, step: float) -> float:
     """The assembled stiffness and damping applied to one direction of the free DOFs vs central
-    differences of the residual along it (steps 1e-6 and 1e-5): the largest relative difference."""
+    differences of the residual along it (steps `step` and 10 `step`, the case's linearization_step):
+    the largest relative difference."""
     m = rotor.model
     free = m.free_dofs
     rng = np.random.default_rng(5)
@@ -206,11 +318,11 @@ def tangent_step_check(rotor: FeRotor, state: fe.State, evaluation) -> float:
     worst = 0.0
     for kind in ("stiffness", "damping"):
         exact = getattr(evaluation, kind) @ direction
-        for step in (1e-6, 1e-5):
+        for h in (step, 10.0 * step):
             if kind == "stiffness":
-                plus, minus, scale = state.displaced(step * direction), state.displaced(-step * direction), step
+                plus, minus, scale = state.displaced(h * direction), state.displaced(-h * direction), h
             else:
-                scale = step * rotor.omega_rad_per_s
+                scale = h * rotor.omega_rad_per_s
                 plus, minus = state.copy(), state.copy()
                 plus.velocities += scale * direction
                 minus.velocities -= scale * direction
@@ -235,7 +347,7 @@ def analyze_stability(trim_rotor: FeRotor, free_rotor: FeRotor, subcase: SubCase
     if steps % numerics.stability_azimuths:
         raise ValueError(f"{numerics.stability_azimuths} azimuth stations do not fall on the {steps} trim steps")
     stations, worst = [], float("nan")
-    first = first_state = first_loads = None
+    first = first_state = first_loads = first_basis = None
     for j, index in enumerate(np.arange(numerics.stability_azimuths) * (steps // numerics.stability_azimuths)):
         held_state = trim.states[index]
         reuse = j > 0 and _only_time_differs(free_rotor, held_state, trim.states[0])
@@ -248,8 +360,11 @@ def analyze_stability(trim_rotor: FeRotor, free_rotor: FeRotor, subcase: SubCase
         if j == 0:
             first, first_state = ev, state
             if check:
-                worst = tangent_step_check(free_rotor, state, ev)
-        mz, cz, kz = reduced_matrices(free_rotor, state, damping_z, ev)
+                worst = tangent_step_check(free_rotor, state, ev, numerics.linearization_step)
+        blade_basis = first_basis[:, n_fixed:] if reuse else None
+        mz, cz, kz, basis = reduced_matrices(free_rotor, state, damping_z, ev, blade_basis)
+        if j == 0:
+            first_basis = basis
         psi = omega * state.time_s
         stations.append(mbc.transform_matrices(mz, cz, kz, n_fixed, free_rotor.blade_count,
                                                free_rotor.dofs_per_blade, psi, omega))
@@ -258,9 +373,10 @@ def analyze_stability(trim_rotor: FeRotor, free_rotor: FeRotor, subcase: SubCase
     m_ = np.mean([s[0] for s in stations], axis=0)
     c_ = np.mean([s[1] for s in stations], axis=0)
     k_ = np.mean([s[2] for s in stations], axis=0)
-    values, vectors = np.linalg.eig(state_space(m_, c_, k_))
-    projection = named_projection(free_rotor, first_state, coordinate_names)
-    shapes = projection @ vectors[: m_.shape[0]]
+    limit = ELASTIC_EIGEN_LIMIT_HZ if free_rotor.elastic is not None else None
+    values, vectors = eigen_roots(m_, c_, k_, limit)
+    projection = named_projection(free_rotor, first_state, coordinate_names, first_basis)
+    shapes = projection @ vectors
     result = Stability(values, shapes, m_, c_, k_, stations, worst)
     if numerics.floquet if floquet is None else floquet:
         result.floquet_exponents = floquet_exponents(trim_rotor, free_rotor, trim, damping_z)
@@ -290,7 +406,7 @@ def floquet_exponents(trim_rotor: FeRotor, free_rotor: FeRotor, trim: TrimResult
                 tangents = Tangents.assembled(free_rotor, state)
             if first is None:
                 first, first_held, loads = tangents, held_state, step_loads
-            a.append(state_space(*reduced_matrices(free_rotor, state, damping_z, tangents)))
+            a.append(state_space(*reduced_matrices(free_rotor, state, damping_z, tangents)[:3]))
         omega_step = 0.5 * h * (a[0] + a[1]) + (math.sqrt(3) / 12.0) * h * h * (a[1] @ a[0] - a[0] @ a[1])
         monodromy = la.expm(omega_step) @ monodromy
     return np.log(np.linalg.eigvals(monodromy).astype(complex)) / period

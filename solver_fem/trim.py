@@ -22,6 +22,8 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
 
 import solver_fem.fe as fe
 from cases.loader import SubCase
@@ -61,19 +63,45 @@ def set_flight(rotor: FeRotor, subcase: SubCase, speed_kt: float, inflow_in_per_
     f.enabled = aero
 
 
-def _residual(rotor, state):
-    return fe.evaluate(rotor.model, state, tangents=False).residual[rotor.model.free_dofs]
+def _group_residual(rotor: FeRotor, state: fe.State, group) -> np.ndarray:
+    return fe.evaluate(rotor.model, state, tangents=False, groups=[group]).residual[rotor.model.free_dofs]
+
+
+def centrifugal_prestress(rotor: FeRotor, state: fe.State) -> fe.State:
+    """The state with the elastic blades stretched along their spans as the residual there asks (one linear
+    step in the subspace of spanwise node translations, other DOFs held; least squares, since the hub-axes
+    clamp rows repeat the spanwise one).
+
+    From the stress-free reference, Newton's first tangent has no centrifugal tension: the soft yoke flexure
+    then looks several times softer in flap and lag than it is, and the first steps overshoot by tenths of an
+    inch. The tension from this step gives the tangent its stiffening (10 -> 6 iterations cold at 150 kt);
+    it changes where the iteration starts, not where it ends."""
+    m = rotor.model
+    ev = fe.evaluate(m, state, kinds=("stiffness",))
+    nodes = [(k, node) for k, blade in enumerate(rotor.nodes.blades) for node in blade.all]
+    rows = np.concatenate([m.node_dofs(node)[:3] for _, node in nodes])
+    values = np.concatenate([rotor.spans[k] for k, _ in nodes])
+    basis = sp.csr_matrix((values, (rows, np.repeat(np.arange(len(nodes)), 3))), shape=(m.n_dofs, len(nodes)))
+    stiffness = (basis.T @ ev.stiffness @ basis).toarray()
+    constraints = (ev.constraint_jacobian @ basis).toarray()
+    acting = np.abs(constraints).max(axis=1) > 0.0
+    n, nc = len(nodes), int(acting.sum())
+    system = np.block([[stiffness, constraints[acting].T], [constraints[acting], np.zeros((nc, nc))]])
+    rhs = -np.concatenate([basis.T @ ev.residual, ev.constraint_values[acting]])
+    stretch = np.linalg.lstsq(system, rhs, rcond=None)[0][:n]
+    return state.displaced(basis @ stretch)
 
 
 def quasi_static_predictor(rotor: FeRotor, subcase: SubCase, speed_kt: float, collective_rad: float,
                            solve_collective: bool = True, uniform_inflow: bool = False, max_iterations: int = 40,
                            initial: fe.State | None = None):
-    """Steady state in the hub frame with zero torque: (state, collective, inflow, dQ/dtheta).
+    """Steady state in the hub frame with zero torque: (state, collective, inflow, dQ/dtheta, iterations).
 
-    Newton on the free DOF increments, the constraint multipliers, the collective and the inflow, with the
-    assembled tangent and difference columns for collective and inflow (the torque and thrust rows by
-    central differences of the loads, which depend on the blade nodes only). initial (default: the
-    reference configuration with the blades at the collective) starts the iteration."""
+    Newton on the free DOF increments, the constraint multipliers, the collective and the inflow: the
+    assembled tangent and constraint Jacobian (sparse LU), bordered by difference columns for collective
+    (the pitch links alone change with it) and inflow (the lifting line alone) and the torque and momentum
+    rows (complex steps of the lifting line's loads), solved through the Schur complement of the two
+    controls. initial (default: the reference configuration with the blades at the collective) starts it."""
     m = rotor.model
     free = m.free_dofs
     nf, nc = free.size, m.n_constraints
@@ -85,83 +113,88 @@ def quasi_static_predictor(rotor: FeRotor, subcase: SubCase, speed_kt: float, co
     rotor.set_collective(theta)
     if initial is None:
         state = rotor.pitched_state(theta)
+        if rotor.elastic is not None:
+            state = centrifugal_prestress(rotor, state)
     else:
         state = initial.copy()
         state.time_s = 0.0
         state.velocities[:] = 0.0
         state.accelerations[:] = 0.0
-    blade_dofs = m.node_dofs(rotor.blades).ravel()
-    blade_cols = np.searchsorted(free, blade_dofs)
+    flight = rotor.aero.flight
+    links = rotor.control.links if rotor.control is not None else None
     sensitivity = float("nan")
     for iteration in range(max_iterations):
-        ev = fe.evaluate(m, state)
-        k = ev.stiffness[free][:, free].toarray()
-        g = ev.constraint_jacobian[:, free].toarray()
-        r = ev.residual[free]
+        ev = fe.evaluate(m, state, kinds=("stiffness",))
+        k = ev.stiffness[free][:, free]
+        g = ev.constraint_jacobian[:, free]
         thrust, torque = rotor.rotor_loads(state)
-        # collective and inflow columns
+        # collective and inflow columns, each from the one group that feels the change
         eps_t, eps_v = 1e-6, 1e-3
-        rotor.set_collective(theta + eps_t)
-        r_tp = _residual(rotor, state)
-        rotor.set_collective(theta - eps_t)
-        r_tm = _residual(rotor, state)
-        rotor.set_collective(theta)
-        r_theta = (r_tp - r_tm) / (2 * eps_t)
-        flight = rotor.aero.flight
+        r_theta = np.zeros(nf)
+        if links is not None:
+            rotor.set_collective(theta + eps_t)
+            r_tp = _group_residual(rotor, state, links)
+            rotor.set_collective(theta - eps_t)
+            r_tm = _group_residual(rotor, state, links)
+            rotor.set_collective(theta)
+            r_theta = (r_tp - r_tm) / (2 * eps_t)
         flight.inflow_in_per_s = inflow + eps_v
-        r_vp, (t_vp, q_vp) = _residual(rotor, state), rotor.rotor_loads(state)
+        r_vp, (t_vp, q_vp) = _group_residual(rotor, state, rotor.aero), rotor.rotor_loads(state)
         flight.inflow_in_per_s = inflow - eps_v
-        r_vm, (t_vm, q_vm) = _residual(rotor, state), rotor.rotor_loads(state)
+        r_vm, (t_vm, q_vm) = _group_residual(rotor, state, rotor.aero), rotor.rotor_loads(state)
         flight.inflow_in_per_s = inflow
         r_v = (r_vp - r_vm) / (2 * eps_v)
         q_v, t_v = (q_vp - q_vm) / (2 * eps_v), (t_vp - t_vm) / (2 * eps_v)
-        q_u, t_u = np.zeros(nf), np.zeros(nf)
         t_grad, q_grad = rotor.rotor_load_gradients(state)
-        q_u[blade_cols], t_u[blade_cols] = q_grad.ravel(), t_grad.ravel()
-        n = nf + nc
-        jac = np.zeros((n + 2, n + 2))
-        jac[:nf, :nf], jac[:nf, nf:n], jac[nf:n, :nf] = k, g.T, g
-        jac[:nf, n], jac[:nf, n + 1] = r_theta, r_v
-        f = np.concatenate([r, ev.constraint_values, [torque, 0.0]])
-        jac[n, :nf], jac[n, n + 1] = q_u, q_v
+        q_u, t_u = q_grad[free], t_grad[free]
+        # [A B; C D] [x; (d theta, d v)] = -[f1; f2], A the structural saddle-point matrix
+        lu = spla.splu(sp.bmat([[k, g.T], [g, None]], format="csc"))
+        f1 = np.concatenate([ev.residual[free], ev.constraint_values])
+        b = np.zeros((nf + nc, 2))
+        b[:nf, 0], b[:nf, 1] = r_theta, r_v
+        c = np.zeros((2, nf + nc))
+        d = np.zeros((2, 2))
+        f2 = np.array([torque, 0.0])
+        c[0, :nf], d[0, 1] = q_u, q_v
         if uniform_inflow:
             h = 1e-6 * max(1.0, abs(thrust))
             dv_dt = (momentum_inflow_in_per_s(thrust + h, v_air, rho, radius)
                      - momentum_inflow_in_per_s(thrust - h, v_air, rho, radius)) / (2 * h)
-            f[n + 1] = inflow - momentum_inflow_in_per_s(thrust, v_air, rho, radius)
-            jac[n + 1, :nf] = -dv_dt * t_u
-            jac[n + 1, n + 1] = 1.0 - dv_dt * t_v
+            f2[1] = inflow - momentum_inflow_in_per_s(thrust, v_air, rho, radius)
+            c[1, :nf] = -dv_dt * t_u
+            d[1, 1] = 1.0 - dv_dt * t_v
         else:
-            jac[n + 1, n + 1] = 1.0
+            d[1, 1] = 1.0
         if not solve_collective:
-            jac[n] = 0.0
-            jac[n, n] = 1.0
-            f[n] = 0.0
-        delta = np.linalg.solve(jac, -f)
+            c[0], d[0], f2[0] = 0.0, [1.0, 0.0], 0.0
+        solved = lu.solve(np.column_stack([f1, b]))           # A^-1 [f1, B]
+        controls = np.linalg.solve(d - c @ solved[:, 1:], -f2 + c @ solved[:, 0])
+        delta = -solved[:, 0] - solved[:, 1:] @ controls
         du = np.zeros(m.n_dofs)
         du[free] = delta[:nf]
         state = state.displaced(du)
-        state.multipliers = state.multipliers + delta[nf:n]
-        theta += delta[n]
-        inflow += delta[n + 1]
+        state.multipliers = state.multipliers + delta[nf:]
+        theta += controls[0]
+        inflow += controls[1]
         rotor.set_collective(theta)
         flight.inflow_in_per_s = inflow
-        # dQ/dtheta including the rotor's elastic response (constraints active)
-        sub = jac[:n, :n]
-        response = np.linalg.solve(sub, -np.concatenate([r_theta, np.zeros(nc)]))
-        sensitivity = float(q_u @ response[:nf])
+        # dQ/dtheta including the rotor's elastic response (constraints active): -q_u . A^-1 r_theta
+        sensitivity = float(-q_u @ solved[:nf, 1])
         # converged on the configuration (in, rad), the collective and the inflow; the multipliers follow
         # (their increments sit at the rounding level of loads of ~1e3 lb)
-        if np.max(np.abs(delta[:nf])) < 1e-11 and abs(delta[n]) < 1e-12 and abs(delta[n + 1]) < 1e-9:
+        if np.max(np.abs(delta[:nf])) < 1e-11 and abs(controls[0]) < 1e-12 and abs(controls[1]) < 1e-9:
             return state, theta, inflow, sensitivity, iteration + 1
     raise RuntimeError("quasi-static predictor did not converge")
 
 
 def _config_vector(rotor: FeRotor, state: fe.State):
+    """The rotor nodes' displacements and rotations from their reference configuration, and rates / Omega."""
     nodes = rotor.rotor_nodes
-    ref = rotor.model.reference_positions[nodes]
-    rates = state.velocities[rotor.model.node_dofs(nodes)].ravel() / rotor.omega_rad_per_s
-    return np.concatenate([(state.positions[nodes] - ref).ravel(), log_map(state.rotations[nodes]).ravel(), rates])
+    m = rotor.model
+    turn = state.rotations[nodes] @ np.swapaxes(m.reference_rotations[nodes], 1, 2)
+    rates = state.velocities[m.node_dofs(nodes)].ravel() / rotor.omega_rad_per_s
+    return np.concatenate([(state.positions[nodes] - m.reference_positions[nodes]).ravel(), log_map(turn).ravel(),
+                           rates])
 
 
 def zero_torque_trim(rotor: FeRotor, subcase: SubCase, speed_kt: float, start=None, warm=None) -> TrimResult:
@@ -255,7 +288,7 @@ def zero_torque_trim(rotor: FeRotor, subcase: SubCase, speed_kt: float, start=No
         if (not was_ramping and periodicity < numerics.periodicity_tolerance
                 and abs(torque) < numerics.torque_tolerance_in_lb and settled):
             return TrimResult("converged", speed_kt, theta_new, inflow_new, revolution, periodicity, torque, thrust,
-                              rotor.pitch_075_rad(start_state, twist_075), predictor_theta, record)
+                              rotor.pitch_075_rad(start_state), predictor_theta, record)
         if abs(torque) >= numerics.torque_tolerance_in_lb or not settled:
             torque_at_end = torque + sensitivity * (theta_old - float(np.mean(applied)))
             theta_new = theta_old - torque_at_end / sensitivity
@@ -282,3 +315,21 @@ def steady_trim(rotor: FeRotor, subcase: SubCase, speed_kt: float, state: fe.Sta
         states.append(s)
     return TrimResult(status, speed_kt, collective_rad, inflow_in_per_s, 0, 0.0, float("nan"), float("nan"),
                       float("nan"), collective_rad, states)
+
+
+def vacuum_equilibrium(rotor: FeRotor, subcase: SubCase, speed_kt: float) -> TrimResult:
+    """No air loads, so nothing to trim (aero.loads = none): the steady equilibrium under centrifugal loads
+    with the swashplate at the commanded collective `operating.collective_deg`; thrust, torque and inflow 0."""
+    collective = math.radians(subcase.model.operating.collective_deg)
+    set_flight(rotor, subcase, speed_kt, 0.0, aero=False)
+    if rotor.damping_group is not None:
+        rotor.damping_group.damping[:] = 0.0
+    try:
+        state, *_ = quasi_static_predictor(rotor, subcase, speed_kt, collective, solve_collective=False)
+    except (RuntimeError, np.linalg.LinAlgError, ValueError) as exc:
+        return TrimResult(f"failed: vacuum equilibrium ({exc})", speed_kt, collective, 0.0, 0, float("nan"),
+                          float("nan"), float("nan"), float("nan"), collective)
+    trim = steady_trim(rotor, subcase, speed_kt, state, collective)
+    trim.torque_residual_in_lb, trim.thrust_lb = 0.0, 0.0
+    trim.pitch_075_rad = rotor.pitch_075_rad(state)
+    return trim

@@ -22,6 +22,7 @@ import numpy as np
 import scipy.linalg as la
 
 from cases.constants import GRAVITY_IN_PER_S2
+from cases.errors import UnsupportedFeature
 from cases.loader import SubCase
 from cases.results import multiblade_parts
 from solver_fem import mbc
@@ -479,6 +480,8 @@ def build_model(subcase: SubCase, *, airframe: str = "case", lock_feathering: bo
     """
     check_supported(subcase)
     m = subcase.model
+    if m.rotor.blade_model != "rigid" or m.aero.loads != "lifting_line":
+        raise UnsupportedFeature("minimal-coordinate oracle", subcase.id, "elastic blades or vacuum (rigid rotor only)")
     rotor, op = m.rotor, m.operating
     s = rotor.rotation
     n_blades = rotor.blade_count

@@ -13,7 +13,6 @@ from cases.results import TRIM_COLUMNS, coordinate_names
 
 
 @pytest.mark.parametrize("case_id,feature", [
-    ("fig07_elastic_rotor", "elastic"),
     ("fig09_unsteady_aero", "unsteady"),
     ("fig10_xv15_airfoils", "C81"),
     ("fig11_undersling", "undersling"),
@@ -23,6 +22,13 @@ def test_out_of_scope_features_are_refused(case_id, feature):
     for subcase in resolve(case_id)[:1]:
         with pytest.raises(UnsupportedFeature, match=feature):
             solver_fem.analyze(subcase)
+
+
+def test_elastic_blades_on_the_single_load_path_are_refused():
+    (subcase,) = resolve("fig07_elastic_rotor")
+    rotor = dataclasses.replace(subcase.model.rotor, load_path="single")
+    with pytest.raises(UnsupportedFeature, match="elastic blades on the single load path"):
+        solver_fem.analyze(dataclasses.replace(subcase, model=dataclasses.replace(subcase.model, rotor=rotor)))
 
 
 def test_result_follows_the_shared_schema():

@@ -51,7 +51,7 @@ def vacuum_stability(sc, models, collective_rad=0.0):
     set_flight(held, sc, 0.0, 0.0, aero=False)
     state, *_ = quasi_static_predictor(held, sc, 0.0, collective_rad, solve_collective=False)
     trim = steady_trim(held, sc, 0.0, state, collective_rad)
-    names = coordinate_names(sc) if free.airframe_kind != "fixed" else [n for n in coordinate_names(sc)
+    names = coordinate_names(sc) if free.airframe.kind != "fixed" else [n for n in coordinate_names(sc)
                                                                          if n != "pylon_pitch"]
     return analyze_stability(held, free, sc, trim, names, 0.0, aero=False)
 
@@ -294,8 +294,8 @@ def test_march_from_a_perturbed_start_reaches_the_same_trim(steps):
     held = build_fe_rotor(sc, airframe="held")
     reference = zero_torque_trim(held, sc, 100.0)
     start = reference.states[0].copy()
-    turn = exp_map(math.radians(1.0) * held.pitch_axes())
-    start.rotations[held.blades] = turn @ start.rotations[held.blades]
+    nodes, turn = held.feathering_turn(math.radians(1.0))
+    start.rotations[nodes] = turn @ start.rotations[nodes]
     trim = zero_torque_trim(held, sc, 100.0, start=(start, reference.collective_rad + math.radians(1.0)))
     assert trim.converged and trim.revolutions > 2
     # both converged to torque 1e-3 in-lb, i.e. ~1e-7 rad of collective; allow 1e-6 rad
@@ -336,11 +336,11 @@ def test_named_gimbal_coordinates_follow_the_shared_sign_convention():
             state.rotations[nodes] = tilt @ base.rotations[nodes]
             state.positions[nodes] = base.positions[nodes] @ tilt.T
             increment = np.zeros(rotor.model.n_dofs)
-            dofs = rotor.model.node_dofs(rotor.hub)
+            dofs = rotor.model.node_dofs(rotor.nodes.hub)
             increment[dofs[3:]] = frame.T @ np.array([0.0, gy, gz])   # the hub's spatial rotation increment
             z = rotor.coordinate_rows(base) @ increment
             g1c, g1s = proj[:, rotor.n_airframe : rotor.n_airframe + 2] @ z[rotor.n_airframe : rotor.n_airframe + 2]
-            for k, blade in enumerate(rotor.blades):
+            for k, blade in enumerate(b.body for b in rotor.nodes.blades):
                 psi_k = OMEGA * t + 2 * np.pi * k / 3
                 arm = 48.0 * rotor.spans[k] - rotor.model.reference_positions[blade]
                 tip = frame @ (state.positions[blade] + state.rotations[blade] @ arm)

@@ -1,0 +1,111 @@
+"""The elastic blades: yoke, cuff and blade as chains of fe beam elements with the Table 4 sections.
+
+DESIGN.md "Conventions of the elastic stage". The beam reference line is the pitch axis, straight and radial
+through the hub center; section center of mass, tension center, elastic axis and aerodynamic center lie on it.
+- Yoke, hub center to the outer bearing (7.5 in), with a node at the inner bearing (2.5 in): flap and chord EI
+  linear in span between the Table 4 end values (sampled at each element's stiffness points), torsion uniform;
+  it does not feather: its section axes are fixed to the hub at zero pitch (the only anisotropic member).
+- Cuff, inner to outer bearing, and blade, outer bearing to the tip: uniform. The cuff is untwisted; the blade
+  carries the built-in twist in its nodes' triads (15 deg at 0.75 R, -40 deg per radius), so its section
+  orientation differs from the cuff's by 38.75 deg at the joint (a rigid connector, rotor_joints.py).
+- EA from the case (assumption A-EA); shear stiffness GA = SHEAR_TO_AXIAL_STIFFNESS EA.
+- Mass 0.06 lb/in, 0.03 lb/in on each of yoke and cuff between the bearings; Table 4 section inertias (flap
+  about the chord line, chord about the thickness axis), halved there likewise; they turn with the sections
+  (pitch, twist and elastic motion), being the beam's own section inertia.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+import solver_fem.fe as fe
+from cases.constants import GRAVITY_IN_PER_S2
+from cases.schema import Distribution, FemNumerics, Rotor, SegmentStructure
+from solver_fem.fe.beam import stiffness_point_fractions
+from solver_fem.rotor_layout import BladeNodes, ElasticMesh, node_stations, section_axes
+
+SHEAR_TO_AXIAL_STIFFNESS = 1.0
+"""GA / EA. DESIGN.md: shear stiffness large enough to change no frequency by more than 0.01 %; the test
+tests/solver_fem_rotor/test_elastic_blades.py measures the change of the blade frequencies with GA ten times
+larger (the shear effect scales with 1/GA)."""
+
+
+def _at(distribution: Distribution, stations_in):
+    return np.interp(stations_in, distribution.station_in, distribution.value)
+
+
+@dataclass(frozen=True)
+class ElasticBlades:
+    """The beam elements of all blades (one fe group) and where each blade's elements sit in it."""
+
+    beams: fe.BeamElements
+    mesh: ElasticMesh
+    first_element: np.ndarray           # (N,) index of each blade's first (yoke root) element
+
+    @property
+    def elements_per_blade(self) -> int:
+        return self.mesh.element_count
+
+    def blade_point(self, k: int, station_in) -> tuple[np.ndarray, np.ndarray]:
+        """(element index in the group, xi in [-1, 1]) of stations on blade k's blade segment (outer bearing
+        to tip), by undeformed span."""
+        ends = self.mesh.blade_in
+        station = np.atleast_1d(np.asarray(station_in, dtype=float))
+        j = np.clip(np.searchsorted(ends, station, side="right") - 1, 0, ends.size - 2)
+        xi = 2.0 * (station - ends[j]) / (ends[j + 1] - ends[j]) - 1.0
+        first_blade_element = self.first_element[k] + self.mesh.yoke_in.size + self.mesh.cuff_in.size - 2
+        return first_blade_element + j, xi
+
+
+def _segment_sections(structure: SegmentStructure, element_ends, mass_per_in, flap_inertia, chord_inertia):
+    """Per-element section arrays of one segment: stiffnesses at the stiffness points, the rest per element."""
+    stations = element_ends[:-1, None] + stiffness_point_fractions()[None, :] * np.diff(element_ends)[:, None]
+    axial = _at(structure.axial_stiffness_lb, stations)
+    n = element_ends.size - 1
+    return dict(axial_stiffness=axial, torsion_stiffness=_at(structure.torsion_stiffness_lb_in2, stations),
+                flap_bending_stiffness=_at(structure.flap_stiffness_lb_in2, stations),
+                chord_bending_stiffness=_at(structure.chord_stiffness_lb_in2, stations),
+                chord_shear_stiffness=SHEAR_TO_AXIAL_STIFFNESS * axial,
+                flap_shear_stiffness=SHEAR_TO_AXIAL_STIFFNESS * axial,
+                mass_per_length=np.broadcast_to(mass_per_in, (n,)),
+                flap_inertia_per_length=np.broadcast_to(flap_inertia, (n,)),
+                chord_inertia_per_length=np.broadcast_to(chord_inertia, (n,)))
+
+
+def add_elastic_blades(model: fe.Model, frame: int, rotor: Rotor, numerics: FemNumerics, spans, leads, twist_rad,
+                       section_inertia: bool = True) -> tuple[tuple[BladeNodes, ...], ElasticBlades]:
+    """Nodes and beam elements of every blade's yoke, cuff and blade, in the hub frame."""
+    mesh = ElasticMesh.from_case(rotor, numerics)
+    s = rotor.rotation
+    mass = rotor.weight_per_length_lb_per_in / GRAVITY_IN_PER_S2
+    i_f = rotor.section_flap_inertia_lb_s2 if section_inertia else 0.0
+    i_c = rotor.section_chord_inertia_lb_s2 if section_inertia else 0.0
+    inner = rotor.dual_load_path.inner_bearing.station_in
+    elastic = rotor.elastic
+    # the yoke carries the full mass inboard of the inner bearing and half of it beside the cuff
+    yoke_inboard = mesh.yoke_in[1:] <= inner + 1e-12
+    yoke = _segment_sections(elastic.yoke, mesh.yoke_in, np.where(yoke_inboard, mass, mass / 2),
+                             np.where(yoke_inboard, i_f, i_f / 2), np.where(yoke_inboard, i_c, i_c / 2))
+    cuff = _segment_sections(elastic.cuff, mesh.cuff_in, mass / 2, i_f / 2, i_c / 2)
+    blade = _segment_sections(elastic.blade, mesh.blade_in, mass, i_f, i_c)
+    one_blade = {name: np.concatenate([yoke[name], cuff[name], blade[name]]) for name in yoke}
+
+    nodes, connectivity, first = [], [], []
+    for k in range(rotor.blade_count):
+        chains = []
+        for ends, pitch in ((mesh.yoke_in, None), (mesh.cuff_in, None), (mesh.blade_in, twist_rad)):
+            r = node_stations(ends)
+            triads = section_axes(spans[k], leads[k], s, 0.0 if pitch is None else pitch(r))
+            chains.append(model.add_nodes(r[:, None] * spans[k], np.broadcast_to(triads, (r.size, 3, 3)),
+                                          frame=frame))
+        first.append(sum(c.shape[0] for c in connectivity))
+        connectivity += [fe.element_connectivity(chain) for chain in chains]
+        inner_index = 2 * int(np.flatnonzero(np.isclose(mesh.yoke_in, inner))[0])
+        nodes.append(BladeNodes(index=k, yoke=chains[0], cuff=chains[1], blade=chains[2],
+                                inner_yoke=int(chains[0][inner_index])))
+    section = fe.BeamSection(**{name: np.concatenate([value] * rotor.blade_count, axis=0)
+                                for name, value in one_blade.items()})
+    beams = model.add(fe.BeamElements(model, np.concatenate(connectivity), section))
+    return tuple(nodes), ElasticBlades(beams=beams, mesh=mesh, first_element=np.array(first))

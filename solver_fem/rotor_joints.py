@@ -1,0 +1,114 @@
+"""Joints of the rotor: gimbal and swashplate on the shaft, the Table 2 bearings, rigid clamps and joints.
+
+- Gimbal: a constant-velocity joint shaft-hub (translations and the twist about the shaft rigid, both tilts on
+  the gimbal spring), driven at s Omega when the shaft is inertial (the hub turns at Omega relative to it).
+- Swashplate: all-rigid shaft-swashplate joint, driven likewise (turns with the shaft, does not tilt with the
+  gimbal); with the shaft held in the hub frame it is simply fixed.
+- Bearings (Table 2) as six-component connectors; infinite components are constraint equations. Rigid blades
+  join the hub (side a) and the cuff/blade body in blade axes (span, lead, s e_X). Elastic blades (DESIGN.md
+  elastic stage): the inner bearing joins the yoke node at 2.5 in and the cuff root (axially free), the outer
+  bearing the yoke tip and the cuff tip at 7.5 in (axially rigid), translations in the yoke's section axes
+  there, rotations as the relative rotation vector (equal rotational stiffnesses, so its axes do not matter).
+- Elastic blades also get an all-rigid clamp of each yoke root to the hub and a rigid cuff/blade joint at the
+  outer bearing (where the section orientation jumps by the built-in twist).
+
+The gimbal and swashplate joints are the first constraint groups, so their rows are the model's first rows;
+`DriveJoints` repeats them in a small model of their own (same rows), because they are the only elements
+across frames and the only ones that depend on time explicitly.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+import solver_fem.fe as fe
+from cases.schema import Bearing, Rotor
+from solver_fem.fe.connectors import triad_with_first_axis
+from solver_fem.rotor_layout import E_X, RotorNodes
+
+INF = np.inf
+SHAFT_AXES = triad_with_first_axis(E_X)
+
+
+@dataclass
+class DriveJoints:
+    """The driven gimbal and swashplate joints alone, for their time derivatives and re-assembly.
+
+    model has three nodes standing for `nodes` = (shaft, swashplate, hub) of the rotor model, in that order,
+    and the same constraint rows as the rotor model's first rows."""
+
+    model: fe.Model
+    nodes: np.ndarray
+
+    @property
+    def n_constraints(self) -> int:
+        return self.model.n_constraints
+
+    def dofs(self, rotor_model: fe.Model) -> np.ndarray:
+        """The rotor model's DOFs of the drive model's DOFs, in order."""
+        return rotor_model.node_dofs(self.nodes).ravel()
+
+
+def _gimbal_stiffness(rotor: Rotor):
+    tilt = rotor.gimbal_spring_in_lb_per_rad
+    return [INF, INF, INF, INF, tilt, tilt]
+
+
+def add_gimbal_and_swashplate(model: fe.Model, nodes: RotorNodes, rotor: Rotor, frame: int, drive_rate_rad_per_s: float,
+                              held: bool) -> DriveJoints | None:
+    """Gimbal (shaft-hub) and swashplate (shaft-swashplate) joints; with a held shaft the swashplate is fixed.
+    Returns the drive joints on their own when they are driven (shaft inertial), else None."""
+    model.add(fe.Connectors(model, [[nodes.shaft, nodes.hub]], _gimbal_stiffness(rotor), axes=SHAFT_AXES,
+                            drive_rate_rad_per_s=drive_rate_rad_per_s))
+    if held:
+        model.fix(nodes.swashplate)      # rigid on the held shaft: at rest in the hub frame
+        return None
+    model.add(fe.Connectors(model, [[nodes.shaft, nodes.swashplate]], [INF] * 6, axes=SHAFT_AXES,
+                            drive_rate_rad_per_s=drive_rate_rad_per_s))
+    drive = fe.Model()
+    drive.add_frame(model.frames[frame].angular_velocity_rad_per_s)
+    shaft, swash, hub = 0, 1, 2
+    drive.add_nodes(np.zeros((1, 3)))
+    drive.add_nodes(np.zeros((2, 3)), frame=1)
+    drive.add(fe.Connectors(drive, [[shaft, hub]], _gimbal_stiffness(rotor), axes=SHAFT_AXES,
+                            drive_rate_rad_per_s=drive_rate_rad_per_s))
+    drive.add(fe.Connectors(drive, [[shaft, swash]], [INF] * 6, axes=SHAFT_AXES,
+                            drive_rate_rad_per_s=drive_rate_rad_per_s))
+    return DriveJoints(drive, np.array([nodes.shaft, nodes.swashplate, nodes.hub]))
+
+
+def _bearing_stiffness(bearing: Bearing):
+    return [bearing.kx_lb_per_in, bearing.ky_lb_per_in, bearing.kz_lb_per_in, bearing.ktheta_x_in_lb_per_rad,
+            bearing.ktheta_y_in_lb_per_rad, bearing.ktheta_z_in_lb_per_rad]
+
+
+def add_rigid_blade_bearings(model: fe.Model, nodes: RotorNodes, rotor: Rotor, spans, leads,
+                             lock_feathering: bool = False) -> None:
+    """Hub-to-body bearings of rigid blades: the single load path's pitch bearing (rigid but feathering) or
+    the dual load path's inner and outer bearings, in blade axes (span, lead, s e_X)."""
+    s = rotor.rotation
+    bodies = [b.body for b in nodes.blades]
+    pairs = [[nodes.hub, body] for body in bodies]
+    axes = np.stack([np.stack([spans[k], leads[k], s * E_X], axis=1) for k in range(len(bodies))])
+    body_at = model.reference_positions[bodies]
+    if rotor.load_path == "single":
+        feather = INF if lock_feathering else rotor.single_load_path.feathering_stiffness_in_lb_per_rad
+        model.add(fe.Connectors(model, pairs, [INF, INF, INF, feather, INF, INF], axes=axes, offset_a=body_at))
+        return
+    for bearing in (rotor.dual_load_path.inner_bearing, rotor.dual_load_path.outer_bearing):
+        model.add(fe.Connectors(model, pairs, _bearing_stiffness(bearing), axes=axes,
+                                offset_a=bearing.station_in * spans,
+                                offset_b=bearing.station_in * spans - body_at))
+
+
+def add_elastic_blade_joints(model: fe.Model, nodes: RotorNodes, rotor: Rotor) -> None:
+    """Yoke-root clamps to the hub, the inner and outer bearings, and the rigid cuff/blade joints."""
+    blades = nodes.blades
+    model.add(fe.Connectors(model, [[nodes.hub, b.yoke[0]] for b in blades], [INF] * 6))
+    inner, outer = rotor.dual_load_path.inner_bearing, rotor.dual_load_path.outer_bearing
+    # side a is the yoke node, whose triad is the yoke's section axes: connector axes = identity in it
+    model.add(fe.Connectors(model, [[b.inner_yoke, b.cuff[0]] for b in blades], _bearing_stiffness(inner)))
+    model.add(fe.Connectors(model, [[b.yoke[-1], b.cuff[-1]] for b in blades], _bearing_stiffness(outer)))
+    model.add(fe.Connectors(model, [[b.cuff[-1], b.blade[0]] for b in blades], [INF] * 6))
