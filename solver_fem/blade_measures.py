@@ -126,7 +126,7 @@ def pitch_at_station_rad(rotor, state: fe.State, station_in: float, k: int = 0) 
         nodes = rotor.elastic.beams.node_ids[element]
         kin = SimpleNamespace(positions=state.positions[nodes], rotations=state.rotations[nodes],
                               velocities=None, angular_velocities=None)
-        _, triad, _, _ = rotor.elastic.beams.section_at(kin, xi)
+        _, triad, _, _ = rotor.elastic.beams.section_at(kin, xi, element)
         chord = triad[0][:, 1]
     else:
         reference = section_axes(rotor.spans[k], rotor.leads[k], rotor.rotation, rotor.twist_rad(station_in))

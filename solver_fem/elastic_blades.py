@@ -6,8 +6,10 @@ through the hub center; section center of mass, tension center, elastic axis and
   linear in span between the Table 4 end values (sampled at each element's stiffness points), torsion uniform;
   it does not feather: its section axes are fixed to the hub at zero pitch (the only anisotropic member).
 - Cuff, inner to outer bearing, and blade, outer bearing to the tip: uniform. The cuff is untwisted; the blade
-  carries the built-in twist in its nodes' triads (15 deg at 0.75 R, -40 deg per radius), so its section
-  orientation differs from the cuff's by 38.75 deg at the joint (a rigid connector, rotor_joints.py).
+  carries the built-in twist in its section triads (15 deg at 0.75 R, -40 deg per radius), so its section
+  orientation differs from the cuff's by 38.75 deg at their rigid joint, a node they share (the blade's
+  first element has its own section triad there).
+- The yokes are clamped to the gimbal-fixed hub at the hub center: their first node is the hub node.
 - EA from the case (assumption A-EA); shear stiffness GA = SHEAR_TO_AXIAL_STIFFNESS EA.
 - Mass 0.06 lb/in, 0.03 lb/in on each of yoke and cuff between the bearings; Table 4 section inertias (flap
   about the chord line, chord about the thickness axis), halved there likewise; they turn with the sections
@@ -26,10 +28,12 @@ from cases.schema import Distribution, FemNumerics, Rotor, SegmentStructure
 from solver_fem.fe.beam import stiffness_point_fractions
 from solver_fem.rotor_layout import BladeNodes, ElasticMesh, node_stations, section_axes
 
-SHEAR_TO_AXIAL_STIFFNESS = 1.0
-"""GA / EA. DESIGN.md: shear stiffness large enough to change no frequency by more than 0.01 %; the test
-tests/solver_fem_rotor/test_elastic_blades.py measures the change of the blade frequencies with GA ten times
-larger (the shear effect scales with 1/GA)."""
+SHEAR_TO_AXIAL_STIFFNESS = 10.0
+"""GA / EA. DESIGN.md: shear stiffness large enough to change no frequency by more than 0.01 %. The shear
+compliance scales as 1/GA; measured on the Table 4 blade at 742 RPM, GA = 10 EA -> 100 EA raises the
+frequencies below 1 kHz by at most 3.3e-5 (lag 2), so GA = 10 EA sits within ~4e-5 of the shear-rigid limit
+(GA = EA, the fe default, is 3.7e-4 from it and fails). Stiffer still only loses precision: it widens the
+spread of the model's roots (tests/solver_fem_rotor/test_elastic_blades.py checks the 10x step)."""
 
 
 def _at(distribution: Distribution, stations_in):
@@ -74,9 +78,11 @@ def _segment_sections(structure: SegmentStructure, element_ends, mass_per_in, fl
                 chord_inertia_per_length=np.broadcast_to(chord_inertia, (n,)))
 
 
-def add_elastic_blades(model: fe.Model, frame: int, rotor: Rotor, numerics: FemNumerics, spans, leads, twist_rad,
-                       section_inertia: bool = True) -> tuple[tuple[BladeNodes, ...], ElasticBlades]:
-    """Nodes and beam elements of every blade's yoke, cuff and blade, in the hub frame."""
+def add_elastic_blades(model: fe.Model, frame: int, hub: int, rotor: Rotor, numerics: FemNumerics, spans, leads,
+                       twist_rad, section_inertia: bool = True) -> tuple[tuple[BladeNodes, ...], ElasticBlades]:
+    """Nodes and beam elements of every blade's yoke, cuff and blade, in the hub frame. The yokes' root node
+    is the hub node (clamped: the gimbal-fixed hub carries them) and each blade's root node is its cuff's tip
+    (joined rigidly), each element with its own section triads there."""
     mesh = ElasticMesh.from_case(rotor, numerics)
     s = rotor.rotation
     mass = rotor.weight_per_length_lb_per_in / GRAVITY_IN_PER_S2
@@ -92,20 +98,30 @@ def add_elastic_blades(model: fe.Model, frame: int, rotor: Rotor, numerics: FemN
     blade = _segment_sections(elastic.blade, mesh.blade_in, mass, i_f, i_c)
     one_blade = {name: np.concatenate([yoke[name], cuff[name], blade[name]]) for name in yoke}
 
-    nodes, connectivity, first = [], [], []
+    nodes, connectivity, triads, first = [], [], [], []
     for k in range(rotor.blade_count):
-        chains = []
-        for ends, pitch in ((mesh.yoke_in, None), (mesh.cuff_in, None), (mesh.blade_in, twist_rad)):
-            r = node_stations(ends)
-            triads = section_axes(spans[k], leads[k], s, 0.0 if pitch is None else pitch(r))
-            chains.append(model.add_nodes(r[:, None] * spans[k], np.broadcast_to(triads, (r.size, 3, 3)),
-                                          frame=frame))
+        yoke_r, cuff_r, blade_r = (node_stations(e) for e in (mesh.yoke_in, mesh.cuff_in, mesh.blade_in))
+        untwisted = section_axes(spans[k], leads[k], s, 0.0)
+        yoke_nodes = model.add_nodes(yoke_r[1:, None] * spans[k], np.broadcast_to(untwisted, (yoke_r.size - 1, 3, 3)),
+                                     frame=frame)
+        cuff_nodes = model.add_nodes(cuff_r[:, None] * spans[k], np.broadcast_to(untwisted, (cuff_r.size, 3, 3)),
+                                     frame=frame)
+        blade_triads = section_axes(spans[k], leads[k], s, twist_rad(blade_r))
+        blade_nodes = model.add_nodes(blade_r[1:, None] * spans[k], blade_triads[1:], frame=frame)
+        # the yoke root is the hub node, the blade root the cuff tip: their elements carry their own section
+        # triads (the yoke's fixed to the hub; the blade's turned by the built-in twist from the cuff's)
+        chains = ((np.concatenate([[hub], yoke_nodes]), np.broadcast_to(untwisted, (yoke_r.size, 3, 3))),
+                  (cuff_nodes, np.broadcast_to(untwisted, (cuff_r.size, 3, 3))),
+                  (np.concatenate([[cuff_nodes[-1]], blade_nodes]), blade_triads))
         first.append(sum(c.shape[0] for c in connectivity))
-        connectivity += [fe.element_connectivity(chain) for chain in chains]
-        inner_index = 2 * int(np.flatnonzero(np.isclose(mesh.yoke_in, inner))[0])
-        nodes.append(BladeNodes(index=k, yoke=chains[0], cuff=chains[1], blade=chains[2],
-                                inner_yoke=int(chains[0][inner_index])))
+        for chain, chain_triads in chains:
+            connectivity.append(fe.element_connectivity(chain))
+            triads.append(np.stack([chain_triads[0:-1:2], chain_triads[1::2], chain_triads[2::2]], axis=1))
+        inner_index = 2 * int(np.flatnonzero(np.isclose(mesh.yoke_in, inner))[0]) - 1
+        nodes.append(BladeNodes(index=k, yoke=yoke_nodes, cuff=cuff_nodes, blade=blade_nodes,
+                                inner_yoke=int(yoke_nodes[inner_index])))
     section = fe.BeamSection(**{name: np.concatenate([value] * rotor.blade_count, axis=0)
                                 for name, value in one_blade.items()})
-    beams = model.add(fe.BeamElements(model, np.concatenate(connectivity), section))
+    beams = model.add(fe.BeamElements(model, np.concatenate(connectivity), section,
+                                      section_triads=np.concatenate(triads)))
     return tuple(nodes), ElasticBlades(beams=beams, mesh=mesh, first_element=np.array(first))

@@ -36,7 +36,7 @@ from solver_fem.lifting_line import BeamLiftingLine, RigidBladeLiftingLine
 from solver_fem.pitch_control import PitchControl, add_pitch_links
 from solver_fem.rotor_bodies import add_rigid_rotor_bodies
 from solver_fem.rotor_coordinates import BladeCoordinateLayout
-from solver_fem.rotor_joints import (DriveJoints, add_elastic_blade_joints, add_gimbal_and_swashplate,
+from solver_fem.rotor_joints import (DriveJoints, add_elastic_blade_bearings, add_gimbal_and_swashplate,
                                      add_rigid_blade_bearings)
 from solver_fem.rotor_layout import BladeNodes, RotorNodes, blade_directions, section_axes
 
@@ -165,14 +165,20 @@ class FeRotor:
         dofs = self.drive.dofs(self.model)
         return sp.csr_matrix((coo.data, (coo.row, dofs[coo.col])), shape=(coo.shape[0], self.model.n_dofs))
 
+    def drive_constraint_rows(self, state: fe.State) -> sp.csr_matrix:
+        """The driven shaft joints' rows of G at a state (sparse, over all DOFs; none without a drive)."""
+        if self.drive is None:
+            return sp.csr_matrix((0, self.model.n_dofs))
+        return self._drive_rows(fe.constraint_jacobian(self.drive.model, self._drive_state(state)))
+
     def constraint_jacobian_at(self, state: fe.State, reference_jacobian) -> sp.csr_matrix:
         """G at a state that differs from the reference one only in time (rates zero, configuration equal):
         the reference G with the rows of the explicitly time-dependent driven joints re-evaluated alone."""
         g = sp.csr_matrix(reference_jacobian)
         if self.drive is None:
             return g
-        rows = fe.evaluate(self.drive.model, self._drive_state(state), tangents=False).constraint_jacobian
-        return sp.vstack([self._drive_rows(rows), g[rows.shape[0]:]], format="csr")
+        rows = self.drive_constraint_rows(state)
+        return sp.vstack([rows, g[rows.shape[0]:]], format="csr")
 
     def drive_tangents(self, state: fe.State):
         """(M, C, K) contributions (sparse, over all DOFs) of the driven shaft joints (constraints and gimbal
@@ -297,8 +303,8 @@ def build_fe_rotor(subcase: SubCase, *, airframe: str = "case", lock_feathering:
     swash, hub = model.add_nodes(np.zeros((2, 3)), frame=frame)
     elastic = None
     if elastic_blades:
-        blades, elastic = add_elastic_blades(model, frame, rotor, subcase.numerics.fem, spans, leads, twist,
-                                             section_inertia)
+        blades, elastic = add_elastic_blades(model, frame, int(hub), rotor, subcase.numerics.fem, spans, leads,
+                                             twist, section_inertia)
     else:
         station = (rotor.single_load_path.pitch_bearing_station_in if rotor.load_path == "single"
                    else rotor.dual_load_path.outer_bearing.station_in)
@@ -310,7 +316,7 @@ def build_fe_rotor(subcase: SubCase, *, airframe: str = "case", lock_feathering:
     # joints: the driven shaft joints first (rotor constraint rows first, airframe rows after them)
     drive = add_gimbal_and_swashplate(model, nodes, rotor, frame, 0.0 if held else s * omega, held)
     if elastic_blades:
-        add_elastic_blade_joints(model, nodes, rotor)
+        add_elastic_blade_bearings(model, nodes, rotor)
     else:
         add_rigid_blade_bearings(model, nodes, rotor, spans, leads, lock_feathering)
     control = None if lock_feathering else add_pitch_links(model, nodes, rotor.pitch_link, spans, leads)

@@ -80,7 +80,8 @@ class BeamLiftingLine:
 
     def __init__(self, beams: fe.BeamElements, element_index, xi, widths_in, line: LiftingLine, rotation: int):
         self.beams = beams
-        self.node_ids = beams.node_ids[np.asarray(element_index, dtype=int)]
+        self.element_index = np.asarray(element_index, dtype=int)
+        self.node_ids = beams.node_ids[self.element_index]
         self.scalar_ids = np.zeros((self.node_ids.shape[0], 0), dtype=int)
         self.xi = np.asarray(xi, dtype=float)
         self.widths_in = np.asarray(widths_in, dtype=float)
@@ -91,7 +92,7 @@ class BeamLiftingLine:
 
     def panel_forces(self, kinematics, rows):
         """(panel points (b, 1, 3), panel forces (b, 1, 3)), inertial."""
-        point, triad, velocity, _ = self.beams.section_at(kinematics, self.xi[rows])
+        point, triad, velocity, _ = self.beams.section_at(kinematics, self.xi[rows], self.element_index[rows])
         # section triad: span, chord toward the leading edge, span x chord; the lift side at a positive angle
         # of attack is upstream at zero pitch, -s (span x chord)
         span, chord, normal = triad[..., 0], triad[..., 1], -self.rotation * triad[..., 2]

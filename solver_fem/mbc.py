@@ -74,7 +74,7 @@ def _times_transform(matrix, n_fixed, blade_count, dofs_per_blade, blades, keep_
     columns are mixed over the blade index by reshaping (no dense T)."""
     n = matrix.shape[0]
     blade = matrix[:, n_fixed:].reshape(n, blade_count, dofs_per_blade)   # (rows, blade k, blade DOF d)
-    mixed = np.einsum("ikd,kj->idj", blade, blades).reshape(n, blade_count * dofs_per_blade)
+    mixed = (np.swapaxes(blade, 1, 2) @ blades).reshape(n, blade_count * dofs_per_blade)
     fixed = matrix[:, :n_fixed] if keep_fixed else np.zeros((n, n_fixed))
     return np.concatenate([fixed, mixed], axis=1)
 
@@ -82,8 +82,10 @@ def _times_transform(matrix, n_fixed, blade_count, dofs_per_blade, blades, keep_
 def _inverse_times(matrix, n_fixed, blade_count, dofs_per_blade, psi):
     """T^-1 @ matrix: the forward multiblade sums over the blade-major rows, DOF-major rows out."""
     forward = multiblade_from_blades(blade_count, psi)
-    blade = matrix[n_fixed:].reshape(blade_count, dofs_per_blade, matrix.shape[1])
-    mixed = np.einsum("jk,kdi->dji", forward, blade).reshape(blade_count * dofs_per_blade, matrix.shape[1])
+    columns = matrix.shape[1]
+    blade = matrix[n_fixed:].reshape(blade_count, dofs_per_blade * columns)            # (blade k, (d, column))
+    mixed = (forward @ blade).reshape(blade_count, dofs_per_blade, columns)            # (part j, d, column)
+    mixed = np.swapaxes(mixed, 0, 1).reshape(blade_count * dofs_per_blade, columns)
     return np.concatenate([matrix[:n_fixed], mixed], axis=0)
 
 

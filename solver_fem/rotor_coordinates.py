@@ -10,9 +10,9 @@ in hub axes, along that blade's own directions, the same list on every blade so 
 - rigid single load path: the body's pitch (none with feathering locked);
 - rigid dual load path: the body's pitch, flap and lag rotations and flap and lag translations (its axial
   translation follows from the outer bearing's axial constraint);
-- elastic: all six of every yoke node but the root (clamped to the hub), of every cuff node but the axial
-  translation of the cuff tip (the outer bearing's axial constraint), and of every blade node but the root
-  (rigidly joined to the cuff tip).
+- elastic: all six of every yoke node (the root is the hub node), of every cuff node but the axial
+  translation of the cuff tip (the outer bearing's axial constraint), and of every blade node (the root is
+  the cuff tip).
 With S these rows and G the constraint Jacobian, the increment p of all DOFs is p = T z, [G; S] T = [0; I].
 """
 
@@ -88,26 +88,21 @@ def _blade_coordinates(blade: BladeNodes, load_path: str, feathering_locked: boo
                 (blade.body, ROTATION, 2, "lag_rotation"), (blade.body, TRANSLATION, 1, "flap_translation"),
                 (blade.body, TRANSLATION, 2, "lag_translation")]
     out = []
-    for j, node in enumerate(blade.yoke[1:], start=1):
+    for j, node in enumerate(blade.yoke, start=1):
         out += node_coordinates(node, f"yoke{j}")
     for j, node in enumerate(blade.cuff):
         skip = ((TRANSLATION, 0),) if j == blade.cuff.size - 1 else ()
         out += node_coordinates(node, f"cuff{j}", skip)
-    for j, node in enumerate(blade.blade[1:], start=1):
+    for j, node in enumerate(blade.blade, start=1):
         out += node_coordinates(node, f"blade{j}")
     return out
 
 
-def coordinate_rows(rotor, state: fe.State, gimbal_in_hub_axes: bool = False) -> np.ndarray:
-    """S (n_coordinates, n_dofs): the independent coordinates z = S p of a configuration increment p.
-
-    p are fe's increments (translations, spatial rotation increments, in each node's frame). With
-    gimbal_in_hub_axes the gimbal rows give the tilt in the rotating hub axes (shaft held), used for the
-    in-vacuo rotating modes; otherwise gamma relative to the shaft in shaft axes.
-    """
+def lead_rows(rotor, state: fe.State, gimbal_in_hub_axes: bool = False) -> np.ndarray:
+    """The airframe and gimbal rows of S, (n_airframe + 2, n_dofs): the only ones that change with time."""
     m = rotor.model
     nodes = rotor.nodes
-    rows = np.zeros((rotor.n_coordinates, m.n_dofs))
+    rows = np.zeros((rotor.n_airframe + 2, m.n_dofs))
     i = 0
     if not rotor.airframe_held:
         if rotor.airframe.kind == "rigid_pylon":
@@ -127,7 +122,22 @@ def coordinate_rows(rotor, state: fe.State, gimbal_in_hub_axes: bool = False) ->
         shaft_t = (shaft_frame @ state.rotations[nodes.shaft] @ shaft_frame.T).T
         rows[i : i + 2, hub_dofs[3:]] = (shaft_t @ rotor.frame_orientation(state.time_s))[1:]
         rows[i : i + 2, shaft_dofs[3:]] = -(shaft_t @ shaft_frame)[1:]
-    i += 2
+    return rows
+
+
+def coordinate_rows(rotor, state: fe.State, gimbal_in_hub_axes: bool = False) -> np.ndarray:
+    """S (n_coordinates, n_dofs): the independent coordinates z = S p of a configuration increment p.
+
+    p are fe's increments (translations, spatial rotation increments, in each node's frame). With
+    gimbal_in_hub_axes the gimbal rows give the tilt in the rotating hub axes (shaft held), used for the
+    in-vacuo rotating modes; otherwise gamma relative to the shaft in shaft axes.
+    """
+    m = rotor.model
+    nodes = rotor.nodes
+    rows = np.zeros((rotor.n_coordinates, m.n_dofs))
+    i = rotor.n_airframe + 2
+    rows[:i] = lead_rows(rotor, state, gimbal_in_hub_axes)
+    hub_dofs = m.node_dofs(nodes.hub)
     layout = rotor.coordinates
     if layout.per_blade == 0:
         return rows
@@ -147,22 +157,43 @@ def coordinate_rows(rotor, state: fe.State, gimbal_in_hub_axes: bool = False) ->
 
 
 class ConstraintSystem:
-    """[G; S] over the free DOFs at a state, factorized: T = [G; S]^-1 [0; I] and solves with the same matrix."""
+    """[G; S] over the free DOFs at a state, factorized: T = [G; S]^-1 [0; I] and solves with the same matrix.
+
+    Rows in order: the constraints (the driven shaft joints' first), then the coordinates (airframe, gimbal,
+    blades). `at` makes the system of a state that differs only in time from this one's: only the driven
+    joints' rows of G and the gimbal rows of S change then, the rest is kept."""
 
     def __init__(self, rotor, state: fe.State, constraint_jacobian=None, gimbal_in_hub_axes: bool = False,
-                 factorize: bool = True):
+                 factorize: bool = True, _parts=None):
         m = rotor.model
+        self.rotor, self.gimbal_in_hub_axes = rotor, gimbal_in_hub_axes
         self.free = m.free_dofs
         self.n_dofs = m.n_dofs
-        if constraint_jacobian is None:
-            constraint_jacobian = fe.evaluate(m, state, tangents=False).constraint_jacobian
-        g = sp.csr_matrix(constraint_jacobian)[:, self.free]
-        s = coordinate_rows(rotor, state, gimbal_in_hub_axes)[:, self.free]
-        if g.shape[0] + s.shape[0] != self.free.size:
-            raise ValueError(f"{g.shape[0]} constraints + {s.shape[0]} coordinates != {self.free.size} free DOFs")
+        if _parts is None:
+            if constraint_jacobian is None:
+                constraint_jacobian = fe.evaluate(m, state, tangents=False).constraint_jacobian
+            g = sp.csr_matrix(constraint_jacobian)[:, self.free]
+            s = coordinate_rows(rotor, state, gimbal_in_hub_axes)[:, self.free]
+            lead = rotor.n_airframe + 2
+            _parts = (g, sp.csr_matrix(s[:lead]), sp.csr_matrix(s[lead:]))
+        self._parts = _parts
+        g, s_lead, s_blades = _parts
+        if g.shape[0] + s_lead.shape[0] + s_blades.shape[0] != self.free.size:
+            raise ValueError(f"{g.shape[0]} constraints + {s_lead.shape[0] + s_blades.shape[0]} coordinates != "
+                             f"{self.free.size} free DOFs")
         self.n_constraints = g.shape[0]
-        self.matrix = sp.vstack([g, sp.csr_matrix(s)], format="csc")
+        self.matrix = sp.vstack([g, s_lead, s_blades], format="csc")
         self._lu = spla.splu(self.matrix) if factorize else None
+
+    def at(self, state: fe.State, drive_rows, factorize: bool = True) -> "ConstraintSystem":
+        """The system at a state that differs from this one's only in time; drive_rows: the driven joints'
+        rows of G there (sparse, over all DOFs)."""
+        g, _, s_blades = self._parts
+        n_drive = drive_rows.shape[0]
+        g = sp.vstack([sp.csr_matrix(drive_rows)[:, self.free], g[n_drive:]], format="csr")
+        s_lead = sp.csr_matrix(lead_rows(self.rotor, state, self.gimbal_in_hub_axes)[:, self.free])
+        return ConstraintSystem(self.rotor, state, factorize=factorize, gimbal_in_hub_axes=self.gimbal_in_hub_axes,
+                                _parts=(g, s_lead, s_blades))
 
     def solve(self, rhs) -> np.ndarray:
         """x over all DOFs (zero on the fixed ones) with [G; S] x_free = rhs (rows: constraints, coordinates)."""

@@ -1,4 +1,4 @@
-"""Joints of the rotor: gimbal and swashplate on the shaft, the Table 2 bearings, rigid clamps and joints.
+"""Joints of the rotor: gimbal and swashplate on the shaft, the Table 2 bearings.
 
 - Gimbal: a constant-velocity joint shaft-hub (translations and the twist about the shaft rigid, both tilts on
   the gimbal spring), driven at s Omega when the shaft is inertial (the hub turns at Omega relative to it).
@@ -9,8 +9,6 @@
   elastic stage): the inner bearing joins the yoke node at 2.5 in and the cuff root (axially free), the outer
   bearing the yoke tip and the cuff tip at 7.5 in (axially rigid), translations in the yoke's section axes
   there, rotations as the relative rotation vector (equal rotational stiffnesses, so its axes do not matter).
-- Elastic blades also get an all-rigid clamp of each yoke root to the hub and a rigid cuff/blade joint at the
-  outer bearing (where the section orientation jumps by the built-in twist).
 
 The gimbal and swashplate joints are the first constraint groups, so their rows are the model's first rows;
 `DriveJoints` repeats them in a small model of their own (same rows), because they are the only elements
@@ -103,12 +101,11 @@ def add_rigid_blade_bearings(model: fe.Model, nodes: RotorNodes, rotor: Rotor, s
                                 offset_b=bearing.station_in * spans - body_at))
 
 
-def add_elastic_blade_joints(model: fe.Model, nodes: RotorNodes, rotor: Rotor) -> None:
-    """Yoke-root clamps to the hub, the inner and outer bearings, and the rigid cuff/blade joints."""
+def add_elastic_blade_bearings(model: fe.Model, nodes: RotorNodes, rotor: Rotor) -> None:
+    """The inner and outer bearings of elastic blades (the yoke clamp and the cuff/blade joint are shared
+    nodes, elastic_blades.py)."""
     blades = nodes.blades
-    model.add(fe.Connectors(model, [[nodes.hub, b.yoke[0]] for b in blades], [INF] * 6))
     inner, outer = rotor.dual_load_path.inner_bearing, rotor.dual_load_path.outer_bearing
     # side a is the yoke node, whose triad is the yoke's section axes: connector axes = identity in it
     model.add(fe.Connectors(model, [[b.inner_yoke, b.cuff[0]] for b in blades], _bearing_stiffness(inner)))
     model.add(fe.Connectors(model, [[b.yoke[-1], b.cuff[-1]] for b in blades], _bearing_stiffness(outer)))
-    model.add(fe.Connectors(model, [[b.cuff[-1], b.blade[0]] for b in blades], [INF] * 6))

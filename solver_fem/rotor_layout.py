@@ -91,9 +91,10 @@ class BladeNodes:
     """Node ids of one blade by role.
 
     Rigid blades: `body` is the cuff/blade body node (at the pitch bearing, single load path, or the outer
-    bearing, dual); the chains are empty. Elastic blades: `yoke`, `cuff`, `blade` are the three-node element
-    chains from root to tip (yoke from the hub center, cuff from the inner bearing, blade from the outer
-    bearing), `inner_yoke` the yoke node at the inner bearing; `body` is None.
+    bearing, dual); the chains are empty. Elastic blades: `yoke`, `cuff`, `blade` are the nodes of the
+    three-node element chains, root to tip, without the nodes they share: the yoke's root is the hub node
+    (not listed), the cuff runs from the inner to the outer bearing, the blade's root is the cuff tip (not
+    listed again); `inner_yoke` is the yoke node at the inner bearing; `body` is None.
     """
 
     index: int

@@ -64,8 +64,10 @@ shear, high bending, tens of kHz) that no comparison uses, and whose dense eigen
 the run (a 900-square nonsymmetric eigenproblem)."""
 
 EIGEN_ROOTS_FIRST_REQUEST = 60
-"""Roots asked of the Arnoldi iteration first (doubled until one beyond the limit is found): ~2 x the ~30
-roots the elastic Fig. 7 rotor has below the limit."""
+"""Roots asked of the Arnoldi iteration first (doubled until one beyond the limit is found): the elastic
+Fig. 7 rotor has ~54 below it (both signs of the frequency). Measured against the dense QR of the same
+matrices on the Table 4 fan case: within 7e-6 up to the limit (the dense solution is the less accurate one
+for the lowest roots: 1.5e-5 on the regressive gimbal at 0.1 Hz)."""
 
 STEP_CHECK_LIMIT = 1e-4
 """Largest relative difference accepted between the assembled tangent (applied to a direction) and a
@@ -119,13 +121,14 @@ class Tangents:
         ev = fe.evaluate(rotor.model, state)
         return cls(ev.mass, ev.damping, ev.stiffness, ev.constraint_jacobian, state)
 
-    def moved_in_time(self, rotor: FeRotor, state: fe.State) -> "Tangents | None":
+    def moved_in_time(self, rotor: FeRotor, state: fe.State, constraint_jacobian=None) -> "Tangents | None":
         """The tangents at a state that differs from this one only in time, or None if it differs otherwise.
 
         At rest in the frames, with the same frame-relative configuration and the same loads in every
         constraint but the driven shaft joints, every element sees the same thing except those joints
         (the only ones across frames, explicitly time-dependent): their contribution is re-assembled, the
-        rest kept. Otherwise None (assemble everything)."""
+        rest kept (constraint_jacobian: G at the state, if already known). Otherwise None (assemble
+        everything)."""
         drive_rows = 0 if rotor.drive is None else rotor.drive.n_constraints
         if not _only_time_differs(rotor, state, self.state):
             return None
@@ -136,9 +139,10 @@ class Tangents:
         if self._drive is None:
             self._drive = rotor.drive_tangents(self.state)
         then, now = self._drive, rotor.drive_tangents(state)
+        if constraint_jacobian is None:
+            constraint_jacobian = rotor.constraint_jacobian_at(state, self.constraint_jacobian)
         return Tangents(self.mass - then[0] + now[0], self.damping - then[1] + now[1],
-                        self.stiffness - then[2] + now[2],
-                        rotor.constraint_jacobian_at(state, self.constraint_jacobian), state)
+                        self.stiffness - then[2] + now[2], constraint_jacobian, state)
 
 
 def _at_rest(rotor: FeRotor, state: fe.State) -> bool:
@@ -172,14 +176,26 @@ def _rotor_damping_terms(rotor: FeRotor, state: fe.State, damping_z: np.ndarray)
     return damping, stiffness
 
 
-def reduced_matrices(rotor: FeRotor, state: fe.State, damping_z=None, evaluation=None, blade_basis=None):
-    """(M_z, C_z, K_z, T) over the explicit coordinates at a state of the free model (see module docstring).
+@dataclass
+class StationReference:
+    """What the first station leaves for the others when they differ from it only in time: its constraint
+    system (the time-invariant rows) and the blade columns of its T (sparse; time-invariant too)."""
+
+    system: ConstraintSystem
+    blade_basis: sp.csc_matrix
+
+
+def reduced_matrices(rotor: FeRotor, state: fe.State, damping_z=None, evaluation=None,
+                     reference: StationReference | None = None):
+    """(M_z, C_z, K_z, T, StationReference) over the explicit coordinates at a state of the free model (see the
+    module docstring); T sparse.
 
     Only the airframe and gimbal columns of T depend on time (the blade columns move blade nodes alone,
-    relative to a hub and shaft at rest, through constraints that do not involve time): their time
-    derivatives come from central differences, the blade columns' are zero. blade_basis (sparse), the blade
-    columns of T at a state with the same frame-relative configuration at rest, is reused (it is the same).
-    T is returned sparse."""
+    relative to a hub and shaft at rest, through constraints that do not involve time), and only through the
+    driven joints' rows of G and the gimbal rows of S: from [G; S] T = [0; I], T' = -[G; S]^-1 [G; S]' T and
+    T'' = -[G; S]^-1 ([G; S]'' T + 2 [G; S]' T') on those columns, [G; S]' and [G; S]'' by central differences
+    of those rows in time; the blade columns' derivatives are zero. reference, from a station this state
+    differs from only in time (at rest), gives the time-invariant rows and blade columns."""
     ev = Tangents.assembled(rotor, state) if evaluation is None else evaluation
     mass, damp, stiff = ev.mass, ev.damping, ev.stiffness
     m = rotor.model
@@ -191,20 +207,15 @@ def reduced_matrices(rotor: FeRotor, state: fe.State, damping_z=None, evaluation
     later, earlier = _shifted(state, dt), _shifted(state, -dt)
     n_z = rotor.n_coordinates
     if _at_rest(rotor, state):
-        # [G; S] T = [0; I]: only the driven joints' rows of G and the gimbal rows of S change with time, and
-        # only the airframe and gimbal columns of T feel it, so T' = -[G; S]^-1 [G; S]' T and
-        # T'' = -[G; S]^-1 ([G; S]'' T + 2 [G; S]' T') on those columns, [G; S]' and [G; S]'' by central
-        # differences of those rows in time
-        system = ConstraintSystem(rotor, state, ev.constraint_jacobian)
-        if blade_basis is None:
+        if reference is None:
+            system = ConstraintSystem(rotor, state, ev.constraint_jacobian)
             basis = sp.csc_matrix(system.basis())
+            reference = StationReference(system, basis[:, lead:])
         else:
-            basis = sp.hstack([sp.csc_matrix(system.basis(np.arange(lead))), blade_basis], format="csc")
-        later_system = ConstraintSystem(rotor, later, rotor.constraint_jacobian_at(later, ev.constraint_jacobian),
-                                        factorize=False)
-        earlier_system = ConstraintSystem(rotor, earlier,
-                                          rotor.constraint_jacobian_at(earlier, ev.constraint_jacobian),
-                                          factorize=False)
+            system = reference.system.at(state, rotor.drive_constraint_rows(state))
+            basis = sp.hstack([sp.csc_matrix(system.basis(np.arange(lead))), reference.blade_basis], format="csc")
+        later_system = system.at(later, rotor.drive_constraint_rows(later), factorize=False)
+        earlier_system = system.at(earlier, rotor.drive_constraint_rows(earlier), factorize=False)
         first = (later_system.matrix - earlier_system.matrix) / (2 * dt)
         second = (later_system.matrix - 2 * system.matrix + earlier_system.matrix) / (dt * dt)
         now = basis[:, :lead].toarray()
@@ -231,7 +242,7 @@ def reduced_matrices(rotor: FeRotor, state: fe.State, damping_z=None, evaluation
         r = slice(rotor.n_airframe, rotor.n_airframe + damping_z.shape[0])
         cz[r, r] += c_r
         kz[r, r] += k_r
-    return mz, cz, kz, basis
+    return mz, cz, kz, basis, reference
 
 
 def named_projection(rotor: FeRotor, state: fe.State, coordinate_names, basis=None):
@@ -281,6 +292,11 @@ def eigen_roots(mass, damping, stiffness, frequency_limit_hz=None):
         keep = (np.ones(values.size, dtype=bool) if frequency_limit_hz is None
                 else np.abs(values) <= 2 * math.pi * frequency_limit_hz)
         return values[keep], vectors[:n, keep]
+    # coordinates scaled to unit mass (x = D y, D = diag(M)^-1/2): the stiff beam coordinates (shear, axial)
+    # and the soft ones (gimbal, flexure) then meet the LU on comparable terms; unscaled, the roots near the
+    # limit lost up to 1.5e-4 relative (measured against the dense solution on the Table 4 fan case)
+    scale = 1.0 / np.sqrt(np.abs(np.diag(mass)))
+    mass, damping, stiffness = (scale[:, None] * a * scale[None, :] for a in (mass, damping, stiffness))
     lu = la.lu_factor(stiffness)
 
     def inverse(x):
@@ -290,12 +306,14 @@ def eigen_roots(mass, damping, stiffness, frequency_limit_hz=None):
     operator = spla.LinearOperator((2 * n, 2 * n), matvec=inverse, dtype=float)
     limit = 2 * math.pi * frequency_limit_hz
     wanted = EIGEN_ROOTS_FIRST_REQUEST
+    start = np.full(2 * n, 1.0 / math.sqrt(2 * n))          # a fixed start: the same roots on every run
     while True:
-        inverse_values, vectors = spla.eigs(operator, k=min(wanted, 2 * n - 2), which="LM")
+        k = min(wanted, 2 * n - 2)
+        inverse_values, vectors = spla.eigs(operator, k=k, which="LM", v0=start)
         values = 1.0 / inverse_values
-        if np.abs(values).max() > limit or wanted >= 2 * n - 2:
-            keep = np.abs(values) <= limit
-            return values[keep], vectors[:n, keep]
+        keep = np.abs(values) <= limit
+        if not keep.all() or k == 2 * n - 2:
+            return values[keep], scale[:, None] * vectors[:n, keep]
         wanted *= 2
 
 
@@ -347,24 +365,24 @@ def analyze_stability(trim_rotor: FeRotor, free_rotor: FeRotor, subcase: SubCase
     if steps % numerics.stability_azimuths:
         raise ValueError(f"{numerics.stability_azimuths} azimuth stations do not fall on the {steps} trim steps")
     stations, worst = [], float("nan")
-    first = first_state = first_loads = first_basis = None
+    first = first_state = first_loads = first_basis = station_reference = None
     for j, index in enumerate(np.arange(numerics.stability_azimuths) * (steps // numerics.stability_azimuths)):
         held_state = trim.states[index]
         reuse = j > 0 and _only_time_differs(free_rotor, held_state, trim.states[0])
         state, loads = stability_state(trim_rotor, free_rotor, held_state, first_loads if reuse else None)
         if j == 0:
             first_loads = loads
-        ev = None if not reuse else first.moved_in_time(free_rotor, state)
+        ev = None if not reuse else first.moved_in_time(free_rotor, state, loads[1])
         if ev is None:
             ev = Tangents.assembled(free_rotor, state)
         if j == 0:
             first, first_state = ev, state
             if check:
                 worst = tangent_step_check(free_rotor, state, ev, numerics.linearization_step)
-        blade_basis = first_basis[:, n_fixed:] if reuse else None
-        mz, cz, kz, basis = reduced_matrices(free_rotor, state, damping_z, ev, blade_basis)
+        mz, cz, kz, basis, reference = reduced_matrices(free_rotor, state, damping_z, ev,
+                                                        station_reference if reuse else None)
         if j == 0:
-            first_basis = basis
+            first_basis, station_reference = basis, reference
         psi = omega * state.time_s
         stations.append(mbc.transform_matrices(mz, cz, kz, n_fixed, free_rotor.blade_count,
                                                free_rotor.dofs_per_blade, psi, omega))

@@ -69,8 +69,8 @@ def _group_residual(rotor: FeRotor, state: fe.State, group) -> np.ndarray:
 
 def centrifugal_prestress(rotor: FeRotor, state: fe.State) -> fe.State:
     """The state with the elastic blades stretched along their spans as the residual there asks (one linear
-    step in the subspace of spanwise node translations, other DOFs held; least squares, since the hub-axes
-    clamp rows repeat the spanwise one).
+    step in the subspace of spanwise node translations, other DOFs held; least squares, for constraints that
+    repeat one another on the subspace).
 
     From the stress-free reference, Newton's first tangent has no centrifugal tension: the soft yoke flexure
     then looks several times softer in flap and lag than it is, and the first steps overshoot by tenths of an
@@ -83,11 +83,14 @@ def centrifugal_prestress(rotor: FeRotor, state: fe.State) -> fe.State:
     values = np.concatenate([rotor.spans[k] for k, _ in nodes])
     basis = sp.csr_matrix((values, (rows, np.repeat(np.arange(len(nodes)), 3))), shape=(m.n_dofs, len(nodes)))
     stiffness = (basis.T @ ev.stiffness @ basis).toarray()
-    constraints = (ev.constraint_jacobian @ basis).toarray()
+    # constraint rows scaled to the stiffness, so the saddle-point system is balanced (the rigid-limit cases
+    # reach EA = 1e12 lb)
+    scale = np.abs(stiffness).max()
+    constraints = scale * (ev.constraint_jacobian @ basis).toarray()
     acting = np.abs(constraints).max(axis=1) > 0.0
     n, nc = len(nodes), int(acting.sum())
     system = np.block([[stiffness, constraints[acting].T], [constraints[acting], np.zeros((nc, nc))]])
-    rhs = -np.concatenate([basis.T @ ev.residual, ev.constraint_values[acting]])
+    rhs = -np.concatenate([basis.T @ ev.residual, scale * ev.constraint_values[acting]])
     stretch = np.linalg.lstsq(system, rhs, rcond=None)[0][:n]
     return state.displaced(basis @ stretch)
 
@@ -235,7 +238,13 @@ def zero_torque_trim(rotor: FeRotor, subcase: SubCase, speed_kt: float, start=No
     scheme = fe.GeneralizedAlpha(numerics.rho_infinity)
     settings = fe.NewtonSettings(tangent_update="when_slow")
     state.time_s = 0.0
-    state = fe.consistent_accelerations(rotor.model, state)
+    if start is not None:
+        state = fe.consistent_accelerations(rotor.model, state)
+    # else the predictor's steady state is an equilibrium at rest, to the rounding of its stiffest elements
+    # (GJ = 1e9: residuals of ~1e-6 in-lb): its accelerations are zero. Computed "consistently" from that
+    # rounding residual through the nodes' tiny rotary inertias they are noise, which the march then has to
+    # damp out (a second Newton iteration on half the first revolution's steps; on the x1e3 rigid-limit
+    # rotor a kick Newton cannot recover from).
     theta_old = theta_new = theta
     inflow_old = inflow_new = inflow
     ramping = False

@@ -11,7 +11,7 @@ directory for the formulation and a worked example):
   constant_velocity_joint (connectors.py); AxialSprings (axial_spring.py);
   ModalSuperElement (superelement.py); NodalLoads (loads.py);
   LinearDamping (damping.py);
-- evaluate (assembly.py): residual, K, C, M, constraints;
+- evaluate, constraint_jacobian (assembly.py): residual, K, C, M, constraints; G alone;
 - solve_static (static.py), integrate / GeneralizedAlpha /
   consistent_accelerations (integrator.py), NewtonSettings and
   ConvergenceError (newton.py);
@@ -19,7 +19,7 @@ directory for the formulation and a worked example):
   (energy.py).
 """
 
-from solver_fem.fe.assembly import Evaluation, evaluate
+from solver_fem.fe.assembly import Evaluation, constraint_jacobian, evaluate
 from solver_fem.fe.axial_spring import AxialSprings
 from solver_fem.fe.beam import BeamElements, BeamPointLoads, BeamSection, beam_nodes, element_connectivity
 from solver_fem.fe.bodies import RigidBodies
@@ -39,7 +39,7 @@ __all__ = [
     "Eigensolution", "Evaluation", "Frame", "GeneralizedAlpha", "LinearDamping", "Linearization",
     "LinearizationError",
     "ModalSuperElement", "Model", "NewtonSettings", "NodalLoads", "RigidBodies", "State", "beam_nodes",
-    "bearing", "consistent_accelerations", "constant_velocity_joint", "driven_joint", "eigensolution",
+    "bearing", "consistent_accelerations", "constant_velocity_joint", "constraint_jacobian", "driven_joint", "eigensolution",
     "element_connectivity",
     "evaluate", "hinge", "integrate", "kinetic_energy", "linearize", "solve_static", "strain_energy",
 ]

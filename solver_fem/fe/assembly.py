@@ -124,55 +124,68 @@ def _add_force_terms(scatter, group, block, dofs, steps, tangents, kinds_wanted=
             scatter.add_matrix(kind, dofs, dofs, jacobian)
 
 
+def _group_constraint_jacobian(group, block, dq, element_index):
+    """G of a constraint group's elements at a perturbation dq (None: unperturbed), in frame coordinates: from
+    the group's closed form (complex-analytic, inertial increments mapped by the nodes' frames) or by complex
+    step of its constraint function."""
+    n_per = group.constraints_per_element
+    closed_form = getattr(group, "constraint_derivative", None)
+    if closed_form is not None:
+        if group.scalar_ids.shape[1]:
+            raise ValueError("closed-form constraint derivatives are for node-only groups")
+        inertial = closed_form(block.to_inertial(element_index, dq, with_rates=False), element_index)
+        per_node = inertial.reshape(inertial.shape[0], n_per, -1, 3)
+        frames = np.repeat(block.frame_orientations[element_index], 2, axis=1)   # translation, rotation blocks
+        return np.einsum("bcki,bkij->bckj", per_node, frames).reshape(inertial.shape)
+    n_dofs_e = block.element_dof_count
+    batch = element_index.shape[0]
+    directions = (1j * COMPLEX_STEP) * np.eye(n_dofs_e)
+    base = np.zeros((batch, n_dofs_e)) if dq is None else dq
+    perturbed = (base[:, None, :] + directions[None]).reshape(-1, n_dofs_e)
+    kinematics = block.to_inertial(np.repeat(element_index, n_dofs_e), perturbed, with_rates=False)
+    values = group.constraint(kinematics, np.repeat(element_index, n_dofs_e)).imag / COMPLEX_STEP
+    return values.reshape(batch, n_dofs_e, n_per).transpose(0, 2, 1)
+
+
 def _add_constraints(scatter, constraint_scatter, constraint_values, group, block, dofs, steps,
                      multipliers, first_row, tangents):
     """g, G, G^T lambda and (with tangents) d(G^T lambda)/dq at fixed lambda for one group.
 
-    G comes from a complex step (constraints are complex-analytic); the
-    lambda term's derivative is a central difference of that G, whose
-    truncation error scales with the multipliers, like a geometric stiffness.
+    G comes from the group's closed form or a complex step (constraints are complex-analytic); the lambda
+    term's derivative is a complex step of the closed form, or else a central difference of the complex-step
+    G, whose truncation error scales with the multipliers, like a geometric stiffness.
     """
     n_elements, n_dofs_e = dofs.shape
     n_per = group.constraints_per_element
     all_elements = np.arange(n_elements)
     rows = first_row + np.arange(n_elements * n_per).reshape(n_elements, n_per)
     multipliers = multipliers.reshape(n_elements, n_per)
-
-    def constraint(dq, element_index):
-        return group.constraint(block.to_inertial(element_index, dq, with_rates=False), element_index)
-
-    closed_form = getattr(group, "constraint_derivative", None)
-
-    def constraint_jacobian(dq, element_index):
-        """G of each batch row at its perturbation dq (None: unperturbed), in frame coordinates: from the
-        group's closed form (complex-analytic, inertial increments mapped by the frames) or by complex step."""
-        if closed_form is not None:
-            kinematics = block.to_inertial(element_index, dq, with_rates=False)
-            inertial = closed_form(kinematics, element_index)
-            lam = block.frame_orientations[element_index]                        # (batch, nodes, 3, 3)
-            per_node = inertial.reshape(inertial.shape[0], n_per, -1, 3) if not group.scalar_ids.shape[1] else None
-            if per_node is None:
-                raise ValueError("closed-form constraint derivatives are for node-only groups")
-            frames = np.repeat(lam, 2, axis=1)                                  # translation, rotation blocks
-            return np.einsum("bcki,bkij->bckj", per_node, frames).reshape(inertial.shape)
-        batch = element_index.shape[0]
-        directions = (1j * COMPLEX_STEP) * np.eye(n_dofs_e)
-        base = np.zeros((batch, n_dofs_e)) if dq is None else dq
-        perturbed = (base[:, None, :] + directions[None]).reshape(-1, n_dofs_e)
-        values = constraint(perturbed, np.repeat(element_index, n_dofs_e)).imag / COMPLEX_STEP
-        return values.reshape(batch, n_dofs_e, n_per).transpose(0, 2, 1)
-
-    constraint_values[rows.ravel()] = constraint(None, all_elements).real.ravel()
-    jacobian_g = constraint_jacobian(None, all_elements).real
+    kinematics = block.to_inertial(all_elements, with_rates=False)
+    constraint_values[rows.ravel()] = group.constraint(kinematics, all_elements).real.ravel()
+    jacobian_g = _group_constraint_jacobian(group, block, None, all_elements).real
     constraint_scatter.add_matrix("G", rows, dofs, jacobian_g)
     scatter.add_vector(dofs, np.einsum("eci,ec->ei", jacobian_g, multipliers))
     if tangents:
         def constraint_force(dq, element_index):
-            return np.einsum("bci,bc->bi", constraint_jacobian(dq, element_index), multipliers[element_index])
+            return np.einsum("bci,bc->bi", _group_constraint_jacobian(group, block, dq, element_index),
+                             multipliers[element_index])
 
-        # the closed form is complex-analytic: its own complex step gives d(G^T lambda)/dq exactly
+        closed_form = getattr(group, "constraint_derivative", None) is not None
         scatter.add_matrix("stiffness", dofs, dofs, batched_jacobian(constraint_force, n_elements, n_dofs_e,
-                                                                     steps, closed_form is not None))
+                                                                     steps, closed_form))
+
+
+def constraint_jacobian(model, state):
+    """G alone (sparse, n_constraints x n_dofs): the constraint groups' Jacobians, nothing else assembled."""
+    scatter = _Scatter(model.n_dofs)
+    frame_data = FrameBlock.frame_data(model, state.time_s)
+    for group, first, count in model.constraint_rows:
+        block = FrameBlock.gather(model, state, group, frame_data)
+        dofs = block.element_dofs(model, group)
+        elements = np.arange(dofs.shape[0])
+        rows = first + np.arange(count).reshape(dofs.shape[0], -1)
+        scatter.add_matrix("G", rows, dofs, _group_constraint_jacobian(group, block, None, elements).real)
+    return scatter.matrix("G", n_rows=model.n_constraints)
 
 
 def evaluate(model, state, tangents=True, kinds=TANGENT_KINDS, groups=None):

@@ -165,10 +165,15 @@ class BeamElements:
 
     node_ids (n_elements, 3): end, middle, end; section: BeamSection. The
     model's reference node positions and triads define the stress-free
-    geometry (including twist).
+    geometry (including twist). section_triads (n_elements, 3, 3, 3), if
+    given, are the section triads at each element's nodes in the reference
+    configuration where they differ from the nodes' triads: a node shared by
+    elements whose sections meet at an angle (a rigid joint with a jump in
+    built-in twist, a flexure clamped to a hub) carries each element's own
+    section orientation, fixed to the node (Lambda_a = R_a R_a0^T triad_a).
     """
 
-    def __init__(self, model, node_ids, section):
+    def __init__(self, model, node_ids, section, section_triads=None):
         self.node_ids = np.atleast_2d(np.asarray(node_ids, dtype=int))
         if self.node_ids.shape[1] != 3:
             raise ValueError(f"beam elements need three nodes each (end, middle, end), got {self.node_ids.shape}")
@@ -177,6 +182,10 @@ class BeamElements:
         self.section = section.broadcast(n_elements)
         positions = model.reference_positions[self.node_ids]
         rotations = model.reference_rotations[self.node_ids]
+        self._section_offsets = None
+        if section_triads is not None:
+            section_triads = np.asarray(section_triads, float).reshape(n_elements, 3, 3, 3)
+            self._section_offsets = np.swapaxes(rotations, -1, -2) @ section_triads
 
         self._n_k, self._dn_k = shape_functions(_STIFFNESS_POINTS)
         self._n_m, dn_m = shape_functions(_MASS_POINTS)
@@ -225,6 +234,12 @@ class BeamElements:
         blocks = np.einsum("eg,gh,egij->egihj", weight, np.eye(n_points), section)
         return blocks.reshape(section.shape[0], 6 * n_points, 6 * n_points)
 
+    def _section_triads(self, rotations, element_index):
+        """The element nodes' section triads (batch, 3, 3, 3) from the nodes' triads."""
+        if self._section_offsets is None:
+            return rotations
+        return rotations @ self._section_offsets[np.asarray(element_index)]
+
     def _rotation_field(self, rotations, shape):
         """Reference triad, nodal local rotation vectors, and psi at quadrature points."""
         reference = rotations[:, 1]
@@ -235,6 +250,7 @@ class BeamElements:
 
     def _strain(self, positions, rotations, element_index, time_s=0.0):
         """Section strains (Gamma, K) at the stiffness points, flattened (batch, 6 * n_points)."""
+        rotations = self._section_triads(rotations, element_index)
         metric = self._metric_k[element_index][..., None]
         reference, local, psi = self._rotation_field(rotations, self._n_k)
         psi_prime = np.einsum("ga,bai->bgi", self._dn_k, local) / metric
@@ -256,6 +272,7 @@ class BeamElements:
         dGamma = Lambda^T dr' + skew(Lambda^T r') (Lambda^T dtheta_r + J_r(psi) dpsi) and
         dK = J_r(psi) dpsi' + D J_r(psi)[dpsi] psi'.
         """
+        rotations = self._section_triads(rotations, element_index)
         metric = self._metric_k[element_index][..., None]
         reference, local, psi = self._rotation_field(rotations, self._n_k)
         psi_prime = np.einsum("ga,bai->bgi", self._dn_k, local) / metric
@@ -308,9 +325,9 @@ class BeamElements:
         inertia = np.stack([flap + chord, flap, chord], axis=-1)[..., None] * np.eye(3)
         return mass[:, None], offset[:, None], inertia[:, None]
 
-    def _mass_point_kinematics(self, kinematics):
+    def _mass_point_kinematics(self, kinematics, element_index):
         n = self._n_m
-        reference, _, psi = self._rotation_field(kinematics.rotations, n)
+        reference, _, psi = self._rotation_field(self._section_triads(kinematics.rotations, element_index), n)
 
         def interpolate(nodal):
             return np.einsum("ga,bai->bgi", n, nodal)
@@ -320,7 +337,7 @@ class BeamElements:
                 interpolate(kinematics.velocities))
 
     def _inertial_forces(self, kinematics, element_index):
-        triad, omega, alpha, acceleration, _ = self._mass_point_kinematics(kinematics)
+        triad, omega, alpha, acceleration, _ = self._mass_point_kinematics(kinematics, element_index)
         mass, offset, inertia = self._mass_properties(element_index)
         force, moment = rigid_mass_wrench(triad, omega, alpha, acceleration, mass, offset, inertia)
         weight = (_MASS_WEIGHTS[None, :] * self._metric_m[element_index])[..., None]
@@ -338,7 +355,7 @@ class BeamElements:
         kinematics (A = Lam xddot + 2 Omega x Lam xdot + Omega x (Omega x Lam x), W = Omega + Lam omega,
         alpha = Lam omegadot + Omega x Lam omega), the triad's spatial increment from the nodal rotation
         increments as in _strain_jacobian."""
-        triad, omega, alpha, acceleration, _ = self._mass_point_kinematics(kinematics)
+        triad, omega, alpha, acceleration, _ = self._mass_point_kinematics(kinematics, element_index)
         mass, offset, inertia_cm = self._mass_properties(element_index)
         force, _ = rigid_mass_wrench(triad, omega, alpha, acceleration, mass, offset, inertia_cm)
         m = mass[..., None, None]
@@ -365,8 +382,9 @@ class BeamElements:
         lam = kinematics.frame_orientations                                                 # (b, a, 3, 3)
         big_omega = skew(kinematics.frame_angular_velocities)                               # (b, a, 3, 3)
         # spatial increment of the mass-point triad per nodal (inertial) rotation increment
-        reference = kinematics.rotations[:, 1]
-        _, local, psi = self._rotation_field(kinematics.rotations, self._n_m)
+        sections = self._section_triads(kinematics.rotations, element_index)
+        reference = sections[:, 1]
+        _, local, psi = self._rotation_field(sections, self._n_m)
         _, right = exp_and_right_jacobian(psi)
         end = local[:, ::2]
         end_hat = skew(end)
@@ -421,18 +439,25 @@ class BeamElements:
         return 0.5 * self.length[:, None] * (1.0 + _STIFFNESS_POINTS[None, :])
 
     # ----- points along an element (for loads such as aerodynamics) ------
-    def section_at(self, kinematics, xi):
+    def section_at(self, kinematics, xi, element_index=None):
         """Inertial (position, triad, velocity, angular velocity) at xi in [-1, 1] of each batch row.
 
         kinematics are the inertial kinematics of this group's elements (one
-        row per element, as an element function receives them); xi is a
-        scalar or one value per row. Interpolated as the inertia is:
-        position and velocity with the shape functions, the triad
-        objectively, the angular velocity with the shape functions.
+        row per element, as an element function receives them) and
+        element_index the element of each row (needed with section triads
+        that differ from the node triads); xi is a scalar or one value per
+        row. Interpolated as the inertia is: position and velocity with the
+        shape functions, the triad objectively, the angular velocity with the
+        shape functions.
         """
         xi = np.broadcast_to(np.asarray(xi, float), kinematics.positions.shape[:1])
         n, _ = shape_functions(xi)
-        reference, local, _ = self._rotation_field(kinematics.rotations, np.zeros((1, 3)))
+        rotations = kinematics.rotations
+        if self._section_offsets is not None:
+            if element_index is None:
+                raise ValueError("section_at needs the element of each row when section triads are given")
+            rotations = self._section_triads(rotations, np.broadcast_to(element_index, xi.shape))
+        reference, local, _ = self._rotation_field(rotations, np.zeros((1, 3)))
         psi = np.einsum("ba,bai->bi", n, local)
         triad = reference @ exp_map(psi)
 
@@ -459,7 +484,7 @@ class BeamElements:
         return self._elastic.energy(kinematics, element_index)
 
     def kinetic_energy(self, kinematics, element_index):
-        triad, omega, _, _, velocity = self._mass_point_kinematics(kinematics)
+        triad, omega, _, _, velocity = self._mass_point_kinematics(kinematics, element_index)
         mass, offset, inertia = self._mass_properties(element_index)
         density = rigid_mass_kinetic_energy(triad, omega, velocity, mass, offset, inertia)
         return np.sum(_MASS_WEIGHTS[None, :] * self._metric_m[element_index] * density, axis=1)
@@ -494,7 +519,7 @@ class BeamPointLoads:
     def _applied(self, kinematics, element_index):
         xi = self.xi[element_index]
         if self.follower:
-            _, axes, _, _ = self.beam.section_at(kinematics, xi)
+            _, axes, _, _ = self.beam.section_at(kinematics, xi, self.element_index[element_index])
         else:
             axes = kinematics.frame_orientations[:, 0]
         force = np.einsum("bij,bj->bi", axes, self.forces[element_index])

@@ -90,7 +90,8 @@ class Connectors:
         self.constraints_per_element = int(self.rigid.sum())
         self._elastic = StrainEnergy(self._relative_motion, self.stiffness[:, :, None] * np.eye(6),
                                      linear_in_positions=True, jacobian=self._relative_motion_jacobian)
-        self.terms = [self._elastic.as_term()]
+        # an all-rigid connector has no elastic energy: its loads are its constraints' alone
+        self.terms = [self._elastic.as_term()] if np.any(self.stiffness) else []
         if np.any(self.damping):
             self.terms.append(ForceTerm(self._damping_forces, uses_rates=True, complex_analytic=False))
 

@@ -77,6 +77,11 @@ class SaddlePointFactorization:
         s = iteration_matrix[free][:, free]
         g = constraint_jacobian[:, free]
         n_c = g.shape[0]
+        # constraint rows scaled to the iteration matrix (multipliers unscaled on the way out): a very stiff
+        # model (EA = 1e12) otherwise meets rows of order one in the pivoting, and the solve loses its digits
+        largest_g = abs(g).max() if n_c else 0.0
+        self._constraint_scale = abs(s).max() / largest_g if n_c and largest_g > 0.0 else 1.0
+        g = self._constraint_scale * g
         system = sp.bmat([[s, g.T], [g, sp.csr_matrix((n_c, n_c))]], format="csc") if n_c else s.tocsc()
         self.free = free
         self.n_dofs = iteration_matrix.shape[0]
@@ -87,13 +92,13 @@ class SaddlePointFactorization:
 
     def solve(self, residual, constraint_values):
         """(du over all DOFs, dlambda)."""
-        rhs = -np.concatenate([residual[self.free], constraint_values])
+        rhs = -np.concatenate([residual[self.free], self._constraint_scale * constraint_values])
         solution = self._lu.solve(rhs)
         if not np.all(np.isfinite(solution)):
             raise ConvergenceError("singular iteration matrix", 0, float(np.linalg.norm(rhs)))
         du = np.zeros(self.n_dofs)
         du[self.free] = solution[: len(self.free)]
-        return du, solution[len(self.free):]
+        return du, self._constraint_scale * solution[len(self.free):]
 
 
 def solve_saddle_point(iteration_matrix, constraint_jacobian, residual, constraint_values, free):
