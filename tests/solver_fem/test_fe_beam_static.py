@@ -213,3 +213,32 @@ def test_tapered_cantilever_with_stiffness_given_at_the_stiffness_points():
         errors.append(abs(solve_static(model).positions[-1, 2] / exact - 1.0))
     assert errors[-1] < 5e-5
     assert np.log2(errors[1] / errors[2]) > 3.0
+
+
+def test_section_triads_at_nodes_turn_the_sections():
+    # Section triads turned 90 deg about the span at every element node (the nodes' own triads unchanged)
+    # exchange the roles of the flap and chord stiffnesses: a tip load along z then bends the beam as the
+    # untouched beam with the two stiffnesses exchanged does (to the Newton tolerance; exact otherwise).
+    from solver_fem.fe.beam import BeamElements, BeamSection, beam_nodes, element_connectivity
+    from solver_fem.fe.model import Model
+    from solver_fem.fe.rotations import rotation_about_axis
+
+    def tip_deflection(flap, chord, turned):
+        model = Model()
+        nodes = beam_nodes(model, [0.0, 0.0, 0.0], [2.0, 0.0, 0.0], 2)
+        connectivity = element_connectivity(nodes)
+        triads = None
+        if turned:
+            triads = np.broadcast_to(model.reference_rotations[connectivity] @ rotation_about_axis([1.0, 0, 0], np.pi / 2),
+                                     (2, 3, 3, 3))
+        section = BeamSection(axial_stiffness=1e6, torsion_stiffness=1.0, flap_bending_stiffness=flap,
+                              chord_bending_stiffness=chord, mass_per_length=1.0)
+        model.add(BeamElements(model, connectivity, section, section_triads=triads))
+        model.fix(nodes[0])
+        model.add(NodalLoads([nodes[-1]], forces=[[0.0, 0.0, 1e-6]]))
+        return solve_static(model).positions[-1]
+
+    turned = tip_deflection(3.0, 7.0, True)
+    exchanged = tip_deflection(7.0, 3.0, False)
+    assert turned == pytest.approx(exchanged, rel=1e-9, abs=1e-15)
+    assert turned[2] == pytest.approx(1e-6 * (8.0 / (3 * 7.0) + 2.0 / 1e6), rel=1e-9)   # PL^3/3EI + PL/GA, EI = 7
