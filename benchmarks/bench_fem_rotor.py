@@ -1,9 +1,10 @@
-"""Time solver_fem's rigid-rotor analysis (rotor assembled from solver_fem.fe elements): one operating point of the
-rigid-pylon cases, the Table 3 case, and the full Fig. 3 sweep.
+"""Time solver_fem's analysis (rotor assembled from solver_fem.fe elements): one operating point of the rigid
+cases and of the elastic Fig. 7 rotor, the 18-speed Fig. 7 sweep on one process, and the Fig. 3 sweep.
 
-Not a test. Run: python benchmarks/bench_fem_rotor.py [--repeats 7] [--processes 2]
-Targets (issue 5): median <= 2 s per operating point (time-domain trim + stability) on one core;
-Fig. 3 sweep (four delta3 values x 13 airspeeds) <= 60 s on a 2-core machine.
+Not a test. Run: python benchmarks/bench_fem_rotor.py [--repeats 5] [--processes 2] [--skip-rigid]
+Targets (elastic stage): one Fig. 7 operating point (trim + stability) <= 1.5 s median on one core, hard
+ceiling 3 s; the 18-speed Fig. 7 sweep (speeds in order, warm starts) <= 30 s on one process. The rigid
+stage's: median <= 2 s per operating point, Fig. 3 sweep (four delta3 values x 13 airspeeds) <= 60 s on 2 cores.
 """
 
 from __future__ import annotations
@@ -20,6 +21,8 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 os.environ.setdefault("MKL_NUM_THREADS", "1")
 
 from cases import resolve  # noqa: E402
+
+FIG7 = "fig07_elastic_rotor"
 
 
 def one_point(subcase_id: str, speed_kt: float):
@@ -44,27 +47,35 @@ def sweep_member(subcase_id: str):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--repeats", type=int, default=7)
+    parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--processes", type=int, default=2)
+    parser.add_argument("--skip-rigid", action="store_true")
     args = parser.parse_args()
 
-    for subcase_id in ("fig03_single_load_path[delta3_deg=-15]", "fig04_dual_load_path[delta3_deg=-15]",
-                       "fig06_rigid_rotor_wing[rotor_mass_accounting=remove_lumped_mass]"):
-        one_point(subcase_id, 120.0)  # warm-up (imports, caches)
-        runs = [one_point(subcase_id, 120.0) for _ in range(args.repeats)]
+    points = [(FIG7, 150.0)]
+    if not args.skip_rigid:
+        points = [("fig03_single_load_path[delta3_deg=-15]", 120.0), ("fig04_dual_load_path[delta3_deg=-15]", 120.0),
+                  ("fig06_rigid_rotor_wing[rotor_mass_accounting=remove_lumped_mass]", 120.0)] + points
+    for subcase_id, speed in points:
+        one_point(subcase_id, speed)  # warm-up (imports, caches)
+        runs = [one_point(subcase_id, speed) for _ in range(args.repeats)]
         times = [r[0] for r in runs]
-        print(f"{subcase_id} at 120 kt: median {statistics.median(times):.3f} s over {args.repeats} runs "
+        print(f"{subcase_id} at {speed:g} kt: median {statistics.median(times):.3f} s over {args.repeats} runs "
               f"(min {min(times):.3f}, max {max(times):.3f}); revolutions to converge {runs[0][1]}, "
               f"status {runs[0][2]}")
 
-    members = [s.id for s in resolve("fig03_single_load_path")]
-    started = time.perf_counter()
-    with ProcessPoolExecutor(max_workers=args.processes) as pool:
-        done = list(pool.map(sweep_member, members))
-    wall = time.perf_counter() - started
-    for subcase_id, seconds, revolutions in done:
-        print(f"  {subcase_id}: {seconds:.2f} s, revolutions {sorted(set(revolutions))}")
-    print(f"Fig. 3 sweep ({len(members)} sub-cases x 13 speeds) on {args.processes} processes: {wall:.2f} s wall")
+    _, seconds, revolutions = sweep_member(FIG7)
+    print(f"{FIG7} sweep (18 speeds, warm starts) on one process: {seconds:.2f} s, revolutions {sorted(set(revolutions))}")
+
+    if not args.skip_rigid:
+        members = [s.id for s in resolve("fig03_single_load_path")]
+        started = time.perf_counter()
+        with ProcessPoolExecutor(max_workers=args.processes) as pool:
+            done = list(pool.map(sweep_member, members))
+        wall = time.perf_counter() - started
+        for subcase_id, seconds, revolutions in done:
+            print(f"  {subcase_id}: {seconds:.2f} s, revolutions {sorted(set(revolutions))}")
+        print(f"Fig. 3 sweep ({len(members)} sub-cases x 13 speeds) on {args.processes} processes: {wall:.2f} s wall")
 
 
 if __name__ == "__main__":

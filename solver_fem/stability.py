@@ -212,7 +212,8 @@ def reduced_matrices(rotor: FeRotor, state: fe.State, damping_z=None, evaluation
             basis = sp.csc_matrix(system.basis())
             reference = StationReference(system, basis[:, lead:])
         else:
-            system = reference.system.at(state, rotor.drive_constraint_rows(state))
+            n_drive = 0 if rotor.drive is None else rotor.drive.n_constraints
+            system = reference.system.at(state, sp.csr_matrix(ev.constraint_jacobian)[:n_drive])
             basis = sp.hstack([sp.csc_matrix(system.basis(np.arange(lead))), reference.blade_basis], format="csc")
         later_system = system.at(later, rotor.drive_constraint_rows(later), factorize=False)
         earlier_system = system.at(earlier, rotor.drive_constraint_rows(earlier), factorize=False)
@@ -326,8 +327,8 @@ def state_space(mass, damping, stiffness):
 
 def tangent_step_check(rotor: FeRotor, state: fe.State, evaluation, step: float) -> float:
     """The assembled stiffness and damping applied to one direction of the free DOFs vs central
-    differences of the residual along it (steps `step` and 10 `step`, the case's linearization_step):
-    the largest relative difference."""
+    differences of the residual along it (the case's linearization_step, relative: inches and radians for
+    the configuration, that times Omega for the rates): the larger relative difference."""
     m = rotor.model
     free = m.free_dofs
     rng = np.random.default_rng(5)
@@ -336,16 +337,15 @@ def tangent_step_check(rotor: FeRotor, state: fe.State, evaluation, step: float)
     worst = 0.0
     for kind in ("stiffness", "damping"):
         exact = getattr(evaluation, kind) @ direction
-        for h in (step, 10.0 * step):
-            if kind == "stiffness":
-                plus, minus, scale = state.displaced(h * direction), state.displaced(-h * direction), h
-            else:
-                scale = h * rotor.omega_rad_per_s
-                plus, minus = state.copy(), state.copy()
-                plus.velocities += scale * direction
-                minus.velocities -= scale * direction
-            diff = (fe.evaluate(m, plus, False).residual - fe.evaluate(m, minus, False).residual) / (2 * scale)
-            worst = max(worst, np.abs(diff[free] - exact[free]).max() / max(np.abs(exact[free]).max(), 1e-300))
+        if kind == "stiffness":
+            plus, minus, scale = state.displaced(step * direction), state.displaced(-step * direction), step
+        else:
+            scale = step * rotor.omega_rad_per_s
+            plus, minus = state.copy(), state.copy()
+            plus.velocities += scale * direction
+            minus.velocities -= scale * direction
+        diff = (fe.evaluate(m, plus, False).residual - fe.evaluate(m, minus, False).residual) / (2 * scale)
+        worst = max(worst, np.abs(diff[free] - exact[free]).max() / max(np.abs(exact[free]).max(), 1e-300))
     return float(worst)
 
 

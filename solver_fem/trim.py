@@ -238,13 +238,14 @@ def zero_torque_trim(rotor: FeRotor, subcase: SubCase, speed_kt: float, start=No
     scheme = fe.GeneralizedAlpha(numerics.rho_infinity)
     settings = fe.NewtonSettings(tangent_update="when_slow")
     state.time_s = 0.0
-    if start is not None:
-        state = fe.consistent_accelerations(rotor.model, state)
-    # else the predictor's steady state is an equilibrium at rest, to the rounding of its stiffest elements
-    # (GJ = 1e9: residuals of ~1e-6 in-lb): its accelerations are zero. Computed "consistently" from that
-    # rounding residual through the nodes' tiny rotary inertias they are noise, which the march then has to
-    # damp out (a second Newton iteration on half the first revolution's steps; on the x1e3 rigid-limit
-    # rotor a kick Newton cannot recover from).
+    # The march starts with zero rate derivatives, not "consistent" ones (M a = -r). The predictor's steady
+    # state is an equilibrium at rest to the rounding of its stiffest elements (GJ = 1e9: residuals ~1e-6
+    # in-lb), whose consistent accelerations through the nodes' tiny rotary inertias are noise (a second
+    # Newton iteration on half the first revolution's steps; on the x1e3 rigid-limit rotor a kick Newton
+    # cannot recover from); a perturbed start (checks) loads light nodes (the cuff root's rotation: 1e6
+    # rad/s^2), and the scheme's constant-acceleration predictor would throw them half a radian. The trim
+    # looks for the periodic state, not the first steps' transient, so an inconsistent start costs nothing.
+    state.accelerations[:] = 0.0
     theta_old = theta_new = theta
     inflow_old = inflow_new = inflow
     ramping = False

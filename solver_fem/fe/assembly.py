@@ -61,7 +61,7 @@ class _Scatter:
         self.rows, self.cols, self.values = {}, {}, {}
 
     def add_vector(self, dofs, values):
-        np.add.at(self.vector, dofs.ravel(), values.ravel())
+        self.vector += np.bincount(dofs.ravel(), weights=values.ravel(), minlength=self.n_dofs)
 
     def add_matrix(self, name, row_dofs, col_dofs, values):
         rows = np.broadcast_to(row_dofs[:, :, None], values.shape)
@@ -207,11 +207,12 @@ def evaluate(model, state, tangents=True, kinds=TANGENT_KINDS, groups=None):
             first, count = rows_of[id(group)]
             _add_constraints(scatter, constraint_scatter, constraint_values, group, block, dofs, steps,
                              state.multipliers[first : first + count], first, tangents)
+    empty = None if tangents else sp.csr_matrix((model.n_dofs, model.n_dofs))
     return Evaluation(
         residual=scatter.vector,
-        stiffness=scatter.matrix("stiffness"),
-        damping=scatter.matrix("damping"),
-        mass=scatter.matrix("mass"),
+        stiffness=scatter.matrix("stiffness") if tangents else empty,
+        damping=scatter.matrix("damping") if tangents else empty,
+        mass=scatter.matrix("mass") if tangents else empty,
         constraint_values=constraint_values,
         constraint_jacobian=constraint_scatter.matrix("G", n_rows=model.n_constraints),
     )

@@ -25,7 +25,7 @@ Relative rotations must stay below pi (the logarithm's range).
 import numpy as np
 
 from solver_fem.fe.differentiation import ForceTerm, configuration_jacobian
-from solver_fem.fe.rotations import jacobian_derivative_factors, log_map, rotation_about_axis, skew
+from solver_fem.fe.rotations import inverse_left_jacobian_factor, log_map, rotation_about_axis, skew
 from solver_fem.fe.strain_energy import StrainEnergy
 
 
@@ -126,7 +126,7 @@ class Connectors:
             relative = drive @ relative
         psi = log_map(relative)
         psi_hat = skew(psi)
-        _, _, c3 = jacobian_derivative_factors(np.sum(psi * psi, axis=-1))
+        c3 = inverse_left_jacobian_factor(np.sum(psi * psi, axis=-1))
         turn = (np.eye(3) - 0.5 * psi_hat + c3[..., None, None] * (psi_hat @ psi_hat)) @ drive @ triad_a_t
         out = np.zeros(positions.shape[:1] + (6, 12), dtype=np.result_type(positions, rotations))
         out[:, :3, 0:3] = -triad_a_t

@@ -141,6 +141,16 @@ def jacobian_derivative_factors(theta_squared):
     return dc1, dc2, c3
 
 
+def inverse_left_jacobian_factor(theta_squared):
+    """c3 of jacobian_derivative_factors alone: J_l^-1 = I - skew(psi)/2 + c3 skew(psi)^2."""
+    t = theta_squared
+    small = np.abs(t) < _DERIVATIVE_SERIES_BELOW_THETA_SQUARED
+    safe = np.where(small, 1.0, t)
+    theta = np.sqrt(safe)
+    return np.where(small, 1.0 / 12.0 + t / 720.0 + t * t / 30240.0 + t**3 / 1209600.0,
+                    1.0 / safe - (1.0 + np.cos(theta)) / (2.0 * theta * np.sin(theta)))
+
+
 def rotation_about_axis(axis, angle_rad):
     """Rotation by angle_rad about a (not necessarily unit) axis."""
     axis = np.asarray(axis, dtype=float)
