@@ -95,6 +95,87 @@ def centrifugal_prestress(rotor: FeRotor, state: fe.State) -> fe.State:
     return state.displaced(basis @ stretch)
 
 
+CHORD_BELOW = 1e-4
+"""Largest predictor increment (in, rad) after which the next iterations keep the last tangent (chord
+Newton: a residual and a solve each, a tenth of a full iteration's cost), as long as each increment is below
+CHORD_CONTRACTION of the one before; measured on Fig. 7, 5-6 full iterations become 3-4 full ones and 2-3
+chords, the converged state the same."""
+
+CHORD_CONTRACTION = 0.1
+
+
+@dataclass
+class _BorderedNewton:
+    """One predictor linearization: the structural saddle-point matrix A (LU), the control columns B, the
+    torque and momentum rows C, D, and the Schur complement of the controls."""
+
+    lu: object
+    columns: np.ndarray           # A^-1 B
+    rows: np.ndarray              # C
+    schur: np.ndarray             # D - C A^-1 B
+    sensitivity: float            # dQ/dtheta with the rotor's response
+
+    def step(self, f1, f2):
+        """(structural increment, control increments) solving [A B; C D] [x; u] = -[f1; f2]."""
+        solved = self.lu.solve(f1)
+        controls = np.linalg.solve(self.schur, -f2 + self.rows @ solved)
+        return -solved - self.columns @ controls, controls
+
+
+def _bordered_newton(rotor, state, theta, inflow, links, solve_collective, uniform_inflow, momentum_residual,
+                     v_air, rho, radius):
+    """(_BorderedNewton, f1, f2) at a state: fe's stiffness and G, difference columns for collective (the
+    pitch links alone change with it) and inflow (the lifting line alone), complex-step load gradients."""
+    m = rotor.model
+    free = m.free_dofs
+    nf, nc = free.size, m.n_constraints
+    flight = rotor.aero.flight
+    ev = fe.evaluate(m, state, kinds=("stiffness",))
+    k = ev.stiffness[free][:, free]
+    g = ev.constraint_jacobian[:, free]
+    thrust, torque = rotor.rotor_loads(state)
+    eps_t, eps_v = 1e-6, 1e-3
+    r_theta = np.zeros(nf)
+    if links is not None:
+        rotor.set_collective(theta + eps_t)
+        r_tp = _group_residual(rotor, state, links)
+        rotor.set_collective(theta - eps_t)
+        r_tm = _group_residual(rotor, state, links)
+        rotor.set_collective(theta)
+        r_theta = (r_tp - r_tm) / (2 * eps_t)
+    flight.inflow_in_per_s = inflow + eps_v
+    r_vp, (t_vp, q_vp) = _group_residual(rotor, state, rotor.aero), rotor.rotor_loads(state)
+    flight.inflow_in_per_s = inflow - eps_v
+    r_vm, (t_vm, q_vm) = _group_residual(rotor, state, rotor.aero), rotor.rotor_loads(state)
+    flight.inflow_in_per_s = inflow
+    r_v = (r_vp - r_vm) / (2 * eps_v)
+    q_v, t_v = (q_vp - q_vm) / (2 * eps_v), (t_vp - t_vm) / (2 * eps_v)
+    t_grad, q_grad = rotor.rotor_load_gradients(state)
+    q_u, t_u = q_grad[free], t_grad[free]
+    lu = spla.splu(sp.bmat([[k, g.T], [g, None]], format="csc"))
+    f1 = np.concatenate([ev.residual[free], ev.constraint_values])
+    b = np.zeros((nf + nc, 2))
+    b[:nf, 0], b[:nf, 1] = r_theta, r_v
+    c = np.zeros((2, nf + nc))
+    d = np.zeros((2, 2))
+    f2 = np.array([torque, momentum_residual(thrust)])
+    c[0, :nf], d[0, 1] = q_u, q_v
+    if uniform_inflow:
+        h = 1e-6 * max(1.0, abs(thrust))
+        dv_dt = (momentum_inflow_in_per_s(thrust + h, v_air, rho, radius)
+                 - momentum_inflow_in_per_s(thrust - h, v_air, rho, radius)) / (2 * h)
+        c[1, :nf] = -dv_dt * t_u
+        d[1, 1] = 1.0 - dv_dt * t_v
+    else:
+        d[1, 1] = 1.0
+    if not solve_collective:
+        c[0], d[0], f2[0] = 0.0, [1.0, 0.0], 0.0
+    columns = lu.solve(b)
+    # dQ/dtheta including the rotor's elastic response (constraints active): -q_u . A^-1 r_theta
+    sensitivity = float(-q_u @ columns[:nf, 0])
+    return _BorderedNewton(lu, columns, c, d - c @ columns, sensitivity), f1, f2
+
+
 def quasi_static_predictor(rotor: FeRotor, subcase: SubCase, speed_kt: float, collective_rad: float,
                            solve_collective: bool = True, uniform_inflow: bool = False, max_iterations: int = 40,
                            initial: fe.State | None = None):
@@ -107,7 +188,7 @@ def quasi_static_predictor(rotor: FeRotor, subcase: SubCase, speed_kt: float, co
     controls. initial (default: the reference configuration with the blades at the collective) starts it."""
     m = rotor.model
     free = m.free_dofs
-    nf, nc = free.size, m.n_constraints
+    nf = free.size
     radius = subcase.model.rotor.radius_in
     v_air = airspeed_in_per_s(speed_kt)
     rho = density_lb_s2_per_in4(subcase.model.operating)
@@ -126,53 +207,23 @@ def quasi_static_predictor(rotor: FeRotor, subcase: SubCase, speed_kt: float, co
     flight = rotor.aero.flight
     links = rotor.control.links if rotor.control is not None else None
     sensitivity = float("nan")
+
+    def momentum_residual(thrust):
+        return inflow - momentum_inflow_in_per_s(thrust, v_air, rho, radius) if uniform_inflow else 0.0
+
+    newton = None
+    previous_size = np.inf
     for iteration in range(max_iterations):
-        ev = fe.evaluate(m, state, kinds=("stiffness",))
-        k = ev.stiffness[free][:, free]
-        g = ev.constraint_jacobian[:, free]
-        thrust, torque = rotor.rotor_loads(state)
-        # collective and inflow columns, each from the one group that feels the change
-        eps_t, eps_v = 1e-6, 1e-3
-        r_theta = np.zeros(nf)
-        if links is not None:
-            rotor.set_collective(theta + eps_t)
-            r_tp = _group_residual(rotor, state, links)
-            rotor.set_collective(theta - eps_t)
-            r_tm = _group_residual(rotor, state, links)
-            rotor.set_collective(theta)
-            r_theta = (r_tp - r_tm) / (2 * eps_t)
-        flight.inflow_in_per_s = inflow + eps_v
-        r_vp, (t_vp, q_vp) = _group_residual(rotor, state, rotor.aero), rotor.rotor_loads(state)
-        flight.inflow_in_per_s = inflow - eps_v
-        r_vm, (t_vm, q_vm) = _group_residual(rotor, state, rotor.aero), rotor.rotor_loads(state)
-        flight.inflow_in_per_s = inflow
-        r_v = (r_vp - r_vm) / (2 * eps_v)
-        q_v, t_v = (q_vp - q_vm) / (2 * eps_v), (t_vp - t_vm) / (2 * eps_v)
-        t_grad, q_grad = rotor.rotor_load_gradients(state)
-        q_u, t_u = q_grad[free], t_grad[free]
-        # [A B; C D] [x; (d theta, d v)] = -[f1; f2], A the structural saddle-point matrix
-        lu = spla.splu(sp.bmat([[k, g.T], [g, None]], format="csc"))
-        f1 = np.concatenate([ev.residual[free], ev.constraint_values])
-        b = np.zeros((nf + nc, 2))
-        b[:nf, 0], b[:nf, 1] = r_theta, r_v
-        c = np.zeros((2, nf + nc))
-        d = np.zeros((2, 2))
-        f2 = np.array([torque, 0.0])
-        c[0, :nf], d[0, 1] = q_u, q_v
-        if uniform_inflow:
-            h = 1e-6 * max(1.0, abs(thrust))
-            dv_dt = (momentum_inflow_in_per_s(thrust + h, v_air, rho, radius)
-                     - momentum_inflow_in_per_s(thrust - h, v_air, rho, radius)) / (2 * h)
-            f2[1] = inflow - momentum_inflow_in_per_s(thrust, v_air, rho, radius)
-            c[1, :nf] = -dv_dt * t_u
-            d[1, 1] = 1.0 - dv_dt * t_v
-        else:
-            d[1, 1] = 1.0
-        if not solve_collective:
-            c[0], d[0], f2[0] = 0.0, [1.0, 0.0], 0.0
-        solved = lu.solve(np.column_stack([f1, b]))           # A^-1 [f1, B]
-        controls = np.linalg.solve(d - c @ solved[:, 1:], -f2 + c @ solved[:, 0])
-        delta = -solved[:, 0] - solved[:, 1:] @ controls
+        if newton is None:
+            newton, f1, f2 = _bordered_newton(rotor, state, theta, inflow, links, solve_collective, uniform_inflow,
+                                              momentum_residual, v_air, rho, radius)
+            sensitivity = newton.sensitivity
+        else:   # a chord iteration: the last tangent and columns, the residuals anew
+            ev = fe.evaluate(m, state, tangents=False)
+            thrust, torque = rotor.rotor_loads(state)
+            f1 = np.concatenate([ev.residual[free], ev.constraint_values])
+            f2 = np.array([torque if solve_collective else 0.0, momentum_residual(thrust)])
+        delta, controls = newton.step(f1, f2)
         du = np.zeros(m.n_dofs)
         du[free] = delta[:nf]
         state = state.displaced(du)
@@ -181,12 +232,15 @@ def quasi_static_predictor(rotor: FeRotor, subcase: SubCase, speed_kt: float, co
         inflow += controls[1]
         rotor.set_collective(theta)
         flight.inflow_in_per_s = inflow
-        # dQ/dtheta including the rotor's elastic response (constraints active): -q_u . A^-1 r_theta
-        sensitivity = float(-q_u @ solved[:nf, 1])
         # converged on the configuration (in, rad), the collective and the inflow; the multipliers follow
         # (their increments sit at the rounding level of loads of ~1e3 lb)
-        if np.max(np.abs(delta[:nf])) < 1e-11 and abs(controls[0]) < 1e-12 and abs(controls[1]) < 1e-9:
+        size = np.max(np.abs(delta[:nf]))
+        if size < 1e-11 and abs(controls[0]) < 1e-12 and abs(controls[1]) < 1e-9:
             return state, theta, inflow, sensitivity, iteration + 1
+        # keep the tangent while the iteration is close and contracting fast; a new one otherwise
+        if size > CHORD_BELOW or size > CHORD_CONTRACTION * previous_size:
+            newton = None
+        previous_size = size if newton is not None else np.inf
     raise RuntimeError("quasi-static predictor did not converge")
 
 
