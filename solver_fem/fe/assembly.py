@@ -61,7 +61,7 @@ class _Scatter:
         self.rows, self.cols, self.values = {}, {}, {}
 
     def add_vector(self, dofs, values):
-        np.add.at(self.vector, dofs.ravel(), values.ravel())
+        self.vector += np.bincount(dofs.ravel(), weights=values.ravel(), minlength=self.n_dofs)
 
     def add_matrix(self, name, row_dofs, col_dofs, values):
         rows = np.broadcast_to(row_dofs[:, :, None], values.shape)
@@ -89,7 +89,10 @@ def _term_in_frame(block, term):
     return evaluate_term
 
 
-def _add_force_terms(scatter, group, block, dofs, steps, tangents):
+TANGENT_KINDS = ("stiffness", "damping", "mass")
+
+
+def _add_force_terms(scatter, group, block, dofs, steps, tangents, kinds_wanted=TANGENT_KINDS):
     n_elements, n_dofs_e = dofs.shape
     all_elements = np.arange(n_elements)
     for term in group.terms:
@@ -97,11 +100,20 @@ def _add_force_terms(scatter, group, block, dofs, steps, tangents):
         scatter.add_vector(dofs, evaluate_term(None, None, None, all_elements).real)
         if not tangents:
             continue
-        kinds = ("stiffness", "damping", "mass") if term.uses_rates else ("stiffness",)
+        kinds = ("stiffness",)
+        if term.uses_rates:
+            kinds = TANGENT_KINDS if term.uses_rate_derivatives else TANGENT_KINDS[:2]
+        if term.frame_tangents is not None:
+            exact = term.frame_tangents(block.to_inertial(all_elements, with_rates=True), all_elements)
+            for kind, matrix in exact.items():
+                if kind in kinds_wanted:
+                    scatter.add_matrix(kind, dofs, dofs, matrix)
+            continue
         if term.tangent is not None:
             exact = term.tangent(block.to_inertial(all_elements, with_rates=False), all_elements)
             scatter.add_matrix("stiffness", dofs, dofs, block.matrix_to_frame(all_elements, exact))
             kinds = kinds[1:]
+        kinds = [kind for kind in kinds if kind in kinds_wanted]
         for kind in kinds:
             def perturbed(delta, element_index, kind=kind):
                 arguments = {"stiffness": (delta, None, None), "damping": (None, delta, None),
@@ -112,63 +124,95 @@ def _add_force_terms(scatter, group, block, dofs, steps, tangents):
             scatter.add_matrix(kind, dofs, dofs, jacobian)
 
 
+def _group_constraint_jacobian(group, block, dq, element_index):
+    """G of a constraint group's elements at a perturbation dq (None: unperturbed), in frame coordinates: from
+    the group's closed form (complex-analytic, inertial increments mapped by the nodes' frames) or by complex
+    step of its constraint function."""
+    n_per = group.constraints_per_element
+    closed_form = getattr(group, "constraint_derivative", None)
+    if closed_form is not None:
+        if group.scalar_ids.shape[1]:
+            raise ValueError("closed-form constraint derivatives are for node-only groups")
+        inertial = closed_form(block.to_inertial(element_index, dq, with_rates=False), element_index)
+        per_node = inertial.reshape(inertial.shape[0], n_per, -1, 3)
+        frames = np.repeat(block.frame_orientations[element_index], 2, axis=1)   # translation, rotation blocks
+        return np.einsum("bcki,bkij->bckj", per_node, frames).reshape(inertial.shape)
+    n_dofs_e = block.element_dof_count
+    batch = element_index.shape[0]
+    directions = (1j * COMPLEX_STEP) * np.eye(n_dofs_e)
+    base = np.zeros((batch, n_dofs_e)) if dq is None else dq
+    perturbed = (base[:, None, :] + directions[None]).reshape(-1, n_dofs_e)
+    kinematics = block.to_inertial(np.repeat(element_index, n_dofs_e), perturbed, with_rates=False)
+    values = group.constraint(kinematics, np.repeat(element_index, n_dofs_e)).imag / COMPLEX_STEP
+    return values.reshape(batch, n_dofs_e, n_per).transpose(0, 2, 1)
+
+
 def _add_constraints(scatter, constraint_scatter, constraint_values, group, block, dofs, steps,
                      multipliers, first_row, tangents):
     """g, G, G^T lambda and (with tangents) d(G^T lambda)/dq at fixed lambda for one group.
 
-    G comes from a complex step (constraints are complex-analytic); the
-    lambda term's derivative is a central difference of that G, whose
-    truncation error scales with the multipliers, like a geometric stiffness.
+    G comes from the group's closed form or a complex step (constraints are complex-analytic); the lambda
+    term's derivative is a complex step of the closed form, or else a central difference of the complex-step
+    G, whose truncation error scales with the multipliers, like a geometric stiffness.
     """
     n_elements, n_dofs_e = dofs.shape
     n_per = group.constraints_per_element
     all_elements = np.arange(n_elements)
     rows = first_row + np.arange(n_elements * n_per).reshape(n_elements, n_per)
     multipliers = multipliers.reshape(n_elements, n_per)
-
-    def constraint(dq, element_index):
-        return group.constraint(block.to_inertial(element_index, dq, with_rates=False), element_index)
-
-    def constraint_jacobian(dq_real, element_index):
-        """G of each batch row at its real perturbation dq_real, by complex step."""
-        batch = dq_real.shape[0]
-        directions = (1j * COMPLEX_STEP) * np.eye(n_dofs_e)
-        dq = (dq_real[:, None, :] + directions[None]).reshape(-1, n_dofs_e)
-        values = constraint(dq, np.repeat(element_index, n_dofs_e)).imag / COMPLEX_STEP
-        return values.reshape(batch, n_dofs_e, n_per).transpose(0, 2, 1)
-
-    constraint_values[rows.ravel()] = constraint(None, all_elements).real.ravel()
-    jacobian_g = constraint_jacobian(np.zeros((n_elements, n_dofs_e)), all_elements)
+    kinematics = block.to_inertial(all_elements, with_rates=False)
+    constraint_values[rows.ravel()] = group.constraint(kinematics, all_elements).real.ravel()
+    jacobian_g = _group_constraint_jacobian(group, block, None, all_elements).real
     constraint_scatter.add_matrix("G", rows, dofs, jacobian_g)
     scatter.add_vector(dofs, np.einsum("eci,ec->ei", jacobian_g, multipliers))
     if tangents:
         def constraint_force(dq, element_index):
-            return np.einsum("bci,bc->bi", constraint_jacobian(dq, element_index), multipliers[element_index])
+            return np.einsum("bci,bc->bi", _group_constraint_jacobian(group, block, dq, element_index),
+                             multipliers[element_index])
 
+        closed_form = getattr(group, "constraint_derivative", None) is not None
         scatter.add_matrix("stiffness", dofs, dofs, batched_jacobian(constraint_force, n_elements, n_dofs_e,
-                                                                     steps, False))
+                                                                     steps, closed_form))
 
 
-def evaluate(model, state, tangents=True):
-    """Evaluation of the model at state (tangent matrices only if tangents)."""
+def constraint_jacobian(model, state):
+    """G alone (sparse, n_constraints x n_dofs): the constraint groups' Jacobians, nothing else assembled."""
+    scatter = _Scatter(model.n_dofs)
+    frame_data = FrameBlock.frame_data(model, state.time_s)
+    for group, first, count in model.constraint_rows:
+        block = FrameBlock.gather(model, state, group, frame_data)
+        dofs = block.element_dofs(model, group)
+        elements = np.arange(dofs.shape[0])
+        rows = first + np.arange(count).reshape(dofs.shape[0], -1)
+        scatter.add_matrix("G", rows, dofs, _group_constraint_jacobian(group, block, None, elements).real)
+    return scatter.matrix("G", n_rows=model.n_constraints)
+
+
+def evaluate(model, state, tangents=True, kinds=TANGENT_KINDS, groups=None):
+    """Evaluation of the model at state (tangent matrices only if tangents, and of those only the kinds
+    asked for: a static Newton iteration needs the stiffness alone; the others are then zero). groups, if
+    given, restricts it to those element groups (the others contribute nothing, their constraint rows stay
+    zero): how a load that changes one group changes the residual."""
     scatter = _Scatter(model.n_dofs)
     constraint_scatter = _Scatter(model.n_dofs)
     constraint_values = np.zeros(model.n_constraints)
     rows_of = {id(group): (first, count) for group, first, count in model.constraint_rows}
-    for group in model.groups:
-        block = FrameBlock.gather(model, state, group)
+    frame_data = FrameBlock.frame_data(model, state.time_s)
+    for group in model.groups if groups is None else groups:
+        block = FrameBlock.gather(model, state, group, frame_data)
         dofs = block.element_dofs(model, group)
-        steps = _element_steps(model, group)
-        _add_force_terms(scatter, group, block, dofs, steps, tangents)
+        steps = _element_steps(model, group) if tangents else None
+        _add_force_terms(scatter, group, block, dofs, steps, tangents, kinds)
         if id(group) in rows_of:
             first, count = rows_of[id(group)]
             _add_constraints(scatter, constraint_scatter, constraint_values, group, block, dofs, steps,
                              state.multipliers[first : first + count], first, tangents)
+    empty = None if tangents else sp.csr_matrix((model.n_dofs, model.n_dofs))
     return Evaluation(
         residual=scatter.vector,
-        stiffness=scatter.matrix("stiffness"),
-        damping=scatter.matrix("damping"),
-        mass=scatter.matrix("mass"),
+        stiffness=scatter.matrix("stiffness") if tangents else empty,
+        damping=scatter.matrix("damping") if tangents else empty,
+        mass=scatter.matrix("mass") if tangents else empty,
         constraint_values=constraint_values,
         constraint_jacobian=constraint_scatter.matrix("G", n_rows=model.n_constraints),
     )
