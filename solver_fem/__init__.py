@@ -38,9 +38,13 @@ def _trim_row(held, case: SubCase, speed_kt: float, trim) -> dict:
     }
     if case.model.rotor.blade_model == "elastic":
         from solver_fem.blade_measures import steady_elastic_measures
+        from solver_fem.couplings import pitch_lag_coupling
 
-        row.update(steady_elastic_measures(held, trim.states[0]) if trim.converged
-                   else {name: float("nan") for name in ELASTIC_TRIM_COLUMNS})
+        if trim.converged:
+            row.update(steady_elastic_measures(held, trim.states[0]),
+                       pitch_lag_coupling=pitch_lag_coupling(held, case, speed_kt, trim))
+        else:
+            row.update({name: float("nan") for name in ELASTIC_TRIM_COLUMNS})
     return row
 
 
