@@ -1,13 +1,17 @@
-"""Reader for airframe modal tables (paper Table 3 layout) stored as TOML."""
+"""Reader and writer of airframe modal tables (paper Table 3 layout) stored as TOML."""
 
 from __future__ import annotations
 
+import json
 import tomllib
 from pathlib import Path
+from typing import Sequence
 
 from .errors import CaseError
 from .schema import AirframeMode
 from .validate import build
+
+SHAPE_KEYS = ("x_in", "y_in", "z_in", "theta_x_rad", "theta_y_rad", "theta_z_rad")
 
 
 def read_modes(path: Path) -> tuple[AirframeMode, ...]:
@@ -34,3 +38,13 @@ def read_modes(path: Path) -> tuple[AirframeMode, ...]:
     if not all(n.isidentifier() for n in names):
         raise CaseError(path, "mode", f"mode names must be identifiers (they are coordinate names), found {names}")
     return modes
+
+
+def write_modes(path: Path, modes: Sequence[AirframeMode], source: str, notes: Sequence[str] = ()) -> None:
+    """Write modes at unit generalized mass in the layout ``read_modes`` reads, ``notes`` as header comments."""
+    lines = [f"# {note}" for note in notes]
+    lines += [f"source = {json.dumps(source)}", "generalized_mass_lb_in_s2 = 1.0"]
+    for mode in modes:
+        lines += ["", "[[mode]]", f"name = {json.dumps(mode.name)}", f"frequency_hz = {mode.frequency_hz!r}"]
+        lines += [f"{key} = {getattr(mode, key)!r}" for key in SHAPE_KEYS]
+    Path(path).write_text("\n".join(lines) + "\n")
