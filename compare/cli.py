@@ -14,6 +14,7 @@ from cases.catalog import case_path, resolve, verification_case_paths
 from cases.loader import Case, SubCase
 
 from .commands import add_engine_commands
+from .nastran_command import add_nastran_command
 
 
 def _case_row(path, kind: str) -> dict:
@@ -132,6 +133,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("files", nargs="+", type=str)
     p.set_defaults(run=_validate)
     add_engine_commands(commands)
+    add_nastran_command(commands)
     return parser
 
 
