@@ -51,9 +51,12 @@ def frequencies(mesh, omega):
 
 
 def flap_frequencies(n_elements, omega=0.0):
-    """The three lowest roots of a beam whose chordwise stiffness (1e4) puts every lag root above them; section
-    inertias of 1e-9 keep the torsion roots far above too (rotary inertia changes the third mode by 6e-8)."""
-    mesh = uniform_beam(n_elements, chord_ei=1e4, gj=1.0, flap_inertia=1e-9, chord_inertia=1e-9)
+    """The three lowest roots of a beam whose chordwise stiffness (1e4) puts every lag root above them; a flap
+    section inertia of 1e-9 (rotary inertia changes the third mode by 6e-8) and a chord one of 1e-5 keep the
+    torsion roots far above too (lowest ~500 rad/s against 62), without the ~1e11 spread of eigenvalues that 1e-9 on
+    both made: that put a rounding floor of ~1e-7 on the fundamental's 16-element error (measured 7.7e-8 and
+    1.5e-7 with numpy 2.4 and 1.26), the size of the error itself."""
+    mesh = uniform_beam(n_elements, chord_ei=1e4, gj=1.0, flap_inertia=1e-9, chord_inertia=1e-5)
     return frequencies(mesh, omega)[:3]
 
 
