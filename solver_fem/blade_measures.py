@@ -9,6 +9,9 @@ All in the gimbal-fixed hub frame (the hub node's axes), relative to the hub's r
 - twist: rotation of the tip node about the pitch axis minus that of the horn node (elastic blades).
 Rotation measures are linearized as e . (delta theta_node - delta theta_hub) with e the pitch axis in hub axes
 (exact for the pitch of a blade turned about its pitch axis alone).
+With precone (DESIGN.md elastic stage) flap and lag keep these hub-frame directions, the pitch axis is the
+coned span, and displacements are measured from the undeformed coned blade (whose points lie at the hub
+center + r e_r); the steady coning is the tip tangent's angle from the plane of rotation, precone included.
 """
 
 from __future__ import annotations
@@ -21,7 +24,7 @@ import numpy as np
 import solver_fem.fe as fe
 from solver_fem.fe.beam import shape_functions
 from solver_fem.fe.rotations import log_map, skew
-from solver_fem.rotor_layout import E_X, section_axes
+from solver_fem.rotor_layout import E_X, blade_axial, section_axes
 
 MID_SPAN_FRACTION = 0.5
 """flap_mid / lag_mid are measured at 0.5 R (cases.results)."""
@@ -44,7 +47,8 @@ def _point_position(rotor, state: fe.State, k: int, station_in: float) -> np.nda
     blade = rotor.nodes.blades[k]
     if not blade.elastic:
         body = blade.body
-        arm = station_in * rotor.spans[k] - rotor.model.reference_positions[body]
+        arm = (rotor.model.reference_positions[rotor.nodes.hub] + station_in * rotor.spans[k]
+               - rotor.model.reference_positions[body])
         return state.positions[body] + state.rotations[body] @ rotor.model.reference_rotations[body].T @ arm
     return weights @ state.positions[nodes]
 
@@ -106,6 +110,7 @@ def steady_elastic_measures(rotor, state: fe.State, k: int = 0) -> dict:
     """The elastic trim columns of blade k (cases.results.ELASTIC_TRIM_COLUMNS) at a steady state."""
     blade = rotor.nodes.blades[k]
     hub_r, hub_at = state.rotations[rotor.nodes.hub], state.positions[rotor.nodes.hub]
+    # the hub node is the hub center, where the undeformed blade starts
     tip = hub_r.T @ (state.positions[blade.tip] - hub_at) - rotor.radius_in * rotor.spans[k]
     element, _ = rotor.elastic.blade_point(k, rotor.radius_in)
     _, dn = shape_functions(np.array([1.0]))
@@ -119,7 +124,8 @@ def steady_elastic_measures(rotor, state: fe.State, k: int = 0) -> dict:
 
 def pitch_at_station_rad(rotor, state: fe.State, station_in: float, k: int = 0) -> float:
     """Actual pitch of blade k's section at station_in (built-in twist, collective and elastic twist), from the
-    section's chord in hub axes: atan2(-chord . e_X, chord . e_t)."""
+    section's chord in hub axes: atan2(-chord . e_x, chord . e_t), about the (coned) pitch axis (e_x the
+    blade's own axial direction, rotor_layout)."""
     blade = rotor.nodes.blades[k]
     if blade.elastic:
         element, xi = rotor.elastic.blade_point(k, station_in)
@@ -133,4 +139,5 @@ def pitch_at_station_rad(rotor, state: fe.State, station_in: float, k: int = 0) 
         body = blade.body
         chord = (state.rotations[body] @ rotor.model.reference_rotations[body].T @ reference)[:, 1]
     chord = state.rotations[rotor.nodes.hub].T @ chord
-    return math.atan2(-chord @ E_X, chord @ rotor.leads[k])
+    axial = blade_axial(rotor.spans[k], rotor.leads[k], rotor.rotation)
+    return math.atan2(-chord @ axial, chord @ rotor.leads[k])

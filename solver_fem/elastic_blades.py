@@ -9,7 +9,9 @@ through the hub center; section center of mass, tension center, elastic axis and
   carries the built-in twist in its section triads (15 deg at 0.75 R, -40 deg per radius), so its section
   orientation differs from the cuff's by 38.75 deg at their rigid joint, a node they share (the blade's
   first element has its own section triad there).
-- The yokes are clamped to the gimbal-fixed hub at the hub center: their first node is the hub node.
+- The yokes are clamped to the gimbal-fixed hub at the hub center: their first node is the hub node. Precone
+  cones every chain's reference line and section axes about the hub center (the yoke's principal axes fixed
+  to the hub, coned); undersling moves the hub center along the shaft from the gimbal pivot (rotor_layout).
 - EA from the case (assumption A-EA); shear stiffness GA = SHEAR_TO_AXIAL_STIFFNESS EA.
 - Mass 0.06 lb/in, 0.03 lb/in on each of yoke and cuff between the bearings; Table 4 section inertias (flap
   about the chord line, chord about the thickness axis), halved there likewise; they turn with the sections
@@ -18,6 +20,8 @@ through the hub center; section center of mass, tension center, elastic axis and
 
 from __future__ import annotations
 
+import dataclasses
+from contextlib import contextmanager
 from dataclasses import dataclass
 
 import numpy as np
@@ -34,6 +38,17 @@ compliance scales as 1/GA; measured on the Table 4 blade at 742 RPM, GA = 10 EA 
 frequencies below 1 kHz by at most 3.3e-5 (lag 2), so GA = 10 EA sits within ~4e-5 of the shear-rigid limit
 (GA = EA, the fe default, is 3.7e-4 from it and fails). Stiffer still only loses precision: it widens the
 spread of the model's roots (tests/solver_fem_rotor/test_elastic_blades.py checks the 10x step)."""
+
+
+START_SHEAR_TO_AXIAL_STIFFNESS = 1.0
+"""GA / EA while a cold static iteration starts (ElasticBlades.softened_shear). Newton's increments are linear
+in the node translations and exponential in the rotations, so a large step (the 5-deg preconed blade flattens
+by 3.4 in at the tip, its cuff flapping 4.3 deg and pitching 1.7 deg) leaves a second-order mismatch between
+the sections' orientation and the reference line's tangent: chordwise shear strain ~ (flap x pitch) / 2 ~
+1e-5, loads of 1e4 lb at GA = 1e9 lb, against the 1e3 lb that move the blade; Newton then diverges (measured:
+2.5 and 5 deg precone at 742 RPM, GA = 10 EA and 4 EA) and converges in a few iterations at GA = 1 or 2 EA.
+The iteration then continues from that state with the model's own GA (one to three more iterations): the
+equilibrium is the model's, only the path to it changes."""
 
 
 def _at(distribution: Distribution, stations_in):
@@ -62,6 +77,18 @@ class ElasticBlades:
         first_blade_element = self.first_element[k] + self.mesh.yoke_in.size + self.mesh.cuff_in.size - 2
         return first_blade_element + j, xi
 
+    @contextmanager
+    def softened_shear(self, shear_to_axial: float = START_SHEAR_TO_AXIAL_STIFFNESS):
+        """The beams with GA = shear_to_axial EA inside the block, their own shear stiffness after it."""
+        section = self.beams.section
+        axial = section.axial_stiffness
+        self.beams.set_stiffness(dataclasses.replace(section, chord_shear_stiffness=shear_to_axial * axial,
+                                                     flap_shear_stiffness=shear_to_axial * axial))
+        try:
+            yield self
+        finally:
+            self.beams.set_stiffness(section)
+
 
 def _segment_sections(structure: SegmentStructure, element_ends, mass_per_in, flap_inertia, chord_inertia):
     """Per-element section arrays of one segment: stiffnesses at the stiffness points, the rest per element."""
@@ -82,7 +109,8 @@ def add_elastic_blades(model: fe.Model, frame: int, hub: int, rotor: Rotor, nume
                        twist_rad, section_inertia: bool = True) -> tuple[tuple[BladeNodes, ...], ElasticBlades]:
     """Nodes and beam elements of every blade's yoke, cuff and blade, in the hub frame. The yokes' root node
     is the hub node (clamped: the gimbal-fixed hub carries them) and each blade's root node is its cuff's tip
-    (joined rigidly), each element with its own section triads there."""
+    (joined rigidly), each element with its own section triads there. The hub node is the hub center; every
+    blade point lies at it + r span (spans coned by the precone)."""
     mesh = ElasticMesh.from_case(rotor, numerics)
     s = rotor.rotation
     mass = rotor.weight_per_length_lb_per_in / GRAVITY_IN_PER_S2
@@ -97,17 +125,18 @@ def add_elastic_blades(model: fe.Model, frame: int, hub: int, rotor: Rotor, nume
     cuff = _segment_sections(elastic.cuff, mesh.cuff_in, mass / 2, i_f / 2, i_c / 2)
     blade = _segment_sections(elastic.blade, mesh.blade_in, mass, i_f, i_c)
     one_blade = {name: np.concatenate([yoke[name], cuff[name], blade[name]]) for name in yoke}
+    center = model.reference_positions[hub]
 
     nodes, connectivity, triads, first = [], [], [], []
     for k in range(rotor.blade_count):
         yoke_r, cuff_r, blade_r = (node_stations(e) for e in (mesh.yoke_in, mesh.cuff_in, mesh.blade_in))
         untwisted = section_axes(spans[k], leads[k], s, 0.0)
-        yoke_nodes = model.add_nodes(yoke_r[1:, None] * spans[k], np.broadcast_to(untwisted, (yoke_r.size - 1, 3, 3)),
+        yoke_nodes = model.add_nodes(center + yoke_r[1:, None] * spans[k], np.broadcast_to(untwisted, (yoke_r.size - 1, 3, 3)),
                                      frame=frame)
-        cuff_nodes = model.add_nodes(cuff_r[:, None] * spans[k], np.broadcast_to(untwisted, (cuff_r.size, 3, 3)),
+        cuff_nodes = model.add_nodes(center + cuff_r[:, None] * spans[k], np.broadcast_to(untwisted, (cuff_r.size, 3, 3)),
                                      frame=frame)
         blade_triads = section_axes(spans[k], leads[k], s, twist_rad(blade_r))
-        blade_nodes = model.add_nodes(blade_r[1:, None] * spans[k], blade_triads[1:], frame=frame)
+        blade_nodes = model.add_nodes(center + blade_r[1:, None] * spans[k], blade_triads[1:], frame=frame)
         # the yoke root is the hub node, the blade root the cuff tip: their elements carry their own section
         # triads (the yoke's fixed to the hub; the blade's turned by the built-in twist from the cuff's)
         chains = ((np.concatenate([[hub], yoke_nodes]), np.broadcast_to(untwisted, (yoke_r.size, 3, 3))),

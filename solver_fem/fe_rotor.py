@@ -4,7 +4,9 @@ DESIGN.md "solver_fem — RCAS style": every blade explicit, rigid (rigid bodies
 elastic (yoke, cuff and blade beam chains, Table 4); hub (gimbal body), swashplate and one or many nodes per
 blade in the hub frame, which turns at s Omega about +X; the shaft node in the inertial frame, moving with the
 airframe (with the airframe held for the rotor-only trim, or fixed, the shaft and swashplate sit in the hub
-frame instead, so nothing depends on time explicitly). The builders:
+frame instead, so nothing depends on time explicitly). The shaft and swashplate nodes sit at the gimbal pivot,
+the hub node at the hub center (undersling along the shaft from the pivot); precone cones every blade about
+the hub center (rotor_layout). The builders:
 
     rotor_layout     node roles and mesh stations         rotor_bodies    rigid bodies and mass properties
     elastic_blades   beam chains with Table 4 sections    rotor_joints    gimbal, swashplate, bearings, clamps
@@ -38,7 +40,7 @@ from solver_fem.rotor_bodies import add_rigid_rotor_bodies
 from solver_fem.rotor_coordinates import BladeCoordinateLayout
 from solver_fem.rotor_joints import (DriveJoints, add_elastic_blade_bearings, add_gimbal_and_swashplate,
                                      add_rigid_blade_bearings)
-from solver_fem.rotor_layout import BladeNodes, RotorNodes, blade_directions, section_axes
+from solver_fem.rotor_layout import BladeNodes, RotorNodes, blade_directions, hub_center, section_axes
 
 
 @dataclass
@@ -211,10 +213,6 @@ def check_supported(subcase: SubCase) -> None:
         refuse.append(f"aero.section_model = '{m.aero.section_model}' (C81 airfoil tables)")
     if m.aero.moment_coefficient != 0.0:
         refuse.append("a nonzero section moment coefficient")
-    if m.rotor.precone_deg != 0.0:
-        refuse.append(f"precone ({m.rotor.precone_deg} deg)")
-    if m.rotor.undersling_in != 0.0:
-        refuse.append(f"undersling ({m.rotor.undersling_in} in)")
     if m.rotor.hub != "gimballed":
         refuse.append(f"hub = '{m.rotor.hub}'")
     if m.rotor.load_path == "dual":
@@ -252,7 +250,7 @@ def _twist(rotor_case):
 def _rigid_lifting_line(model, rotor_case, line, nodes: RotorNodes, spans, leads, twist):
     r = line.centers_in
     tw = twist(r)
-    points = r[None, :, None] * spans[:, None, :]
+    points = hub_center(rotor_case) + r[None, :, None] * spans[:, None, :]
     triads = np.stack([section_axes(spans[k], leads[k], rotor_case.rotation, tw) for k in range(len(spans))])
     chords = triads[..., 1]
     normals = -rotor_case.rotation * triads[..., 2]
@@ -290,7 +288,8 @@ def build_fe_rotor(subcase: SubCase, *, airframe: str = "case", lock_feathering:
     if lock_feathering and (rotor.load_path != "single" or elastic_blades):
         raise ValueError("lock_feathering is a rigid single-load-path verification option")
     omega = op.rotor_speed_rpm * 2.0 * math.pi / 60.0
-    spans, leads = blade_directions(s, n)
+    spans, leads = blade_directions(s, n, math.radians(rotor.precone_deg))
+    center = hub_center(rotor)
     twist = _twist(rotor)
     kind = "fixed" if airframe == "fixed" else m.airframe.model
     held = airframe in ("held", "fixed") or kind == "fixed"
@@ -300,7 +299,8 @@ def build_fe_rotor(subcase: SubCase, *, airframe: str = "case", lock_feathering:
     # A held shaft sits in the hub frame (then no joint crosses frames and nothing depends on time
     # explicitly); a free one in the inertial frame, joined to the rotor by driven joints.
     (shaft,) = model.add_nodes(np.zeros((1, 3)), frame=frame if held else 0)
-    swash, hub = model.add_nodes(np.zeros((2, 3)), frame=frame)
+    (swash,) = model.add_nodes(np.zeros((1, 3)), frame=frame)
+    (hub,) = model.add_nodes(center[None, :], frame=frame)
     elastic = None
     if elastic_blades:
         blades, elastic = add_elastic_blades(model, frame, int(hub), rotor, subcase.numerics.fem, spans, leads,
@@ -308,7 +308,7 @@ def build_fe_rotor(subcase: SubCase, *, airframe: str = "case", lock_feathering:
     else:
         station = (rotor.single_load_path.pitch_bearing_station_in if rotor.load_path == "single"
                    else rotor.dual_load_path.outer_bearing.station_in)
-        bodies = model.add_nodes(station * spans, frame=frame)
+        bodies = model.add_nodes(center + station * spans, frame=frame)
         blades = tuple(BladeNodes(index=k, body=int(b)) for k, b in enumerate(bodies))
         add_rigid_rotor_bodies(model, rotor, hub, bodies, spans, leads, twist, section_inertia)
     nodes = RotorNodes(shaft=int(shaft), swashplate=int(swash), hub=int(hub), blades=blades)
@@ -319,7 +319,8 @@ def build_fe_rotor(subcase: SubCase, *, airframe: str = "case", lock_feathering:
         add_elastic_blade_bearings(model, nodes, rotor)
     else:
         add_rigid_blade_bearings(model, nodes, rotor, spans, leads, lock_feathering)
-    control = None if lock_feathering else add_pitch_links(model, nodes, rotor.pitch_link, spans, leads)
+    control = None if lock_feathering else add_pitch_links(model, nodes, rotor.pitch_link, spans, leads, center,
+                                                           math.radians(rotor.precone_deg))
     line = LiftingLine.from_case(rotor, m.aero)
     aero = (_beam_lifting_line(model, rotor, line, elastic) if elastic_blades
             else _rigid_lifting_line(model, rotor, line, nodes, spans, leads, twist))

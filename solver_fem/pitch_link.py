@@ -17,6 +17,16 @@ only along the shaft, and the link keeps its length, so the swashplate axial
 position for a commanded collective theta_c is
 
     x_s(theta_c) = c sin(theta_c) + sqrt(L^2 - c^2 (1 - cos theta_c)^2).
+
+Precone (DESIGN.md elastic stage): the horn point is coned with the pitch axis, (e_r, e_t, e_x) become the
+blade's coned axes, and the swashplate end still lies directly aft of the horn point along the shaft e_X =
+cos(beta_p) e_x - sin(beta_p) e_r at zero collective. Nose-up pitch moves the horn by c (1 - cos theta) e_t +
+c sin(theta) e_x, and the length condition |c (1 - cos theta) e_t + c sin(theta) e_x - x_s e_X| = L gives
+
+    x_s(theta_c) = c sin(theta_c) cos(beta_p)
+                   + sqrt(L^2 - c^2 (1 - cos theta_c)^2 - c^2 sin^2(theta_c) sin^2(beta_p)),
+
+the swashplate moving along the shaft, not along the coned e_x.
 """
 
 from __future__ import annotations
@@ -37,13 +47,20 @@ class PitchLinkGeometry:
     chordwise_in: float
     length_in: float
     stiffness_lb_per_in: float
+    precone_rad: float = 0.0
 
     @classmethod
-    def from_case(cls, link: PitchLink) -> "PitchLinkGeometry":
+    def from_case(cls, link: PitchLink, precone_rad: float = 0.0) -> "PitchLinkGeometry":
         radius = math.hypot(link.horn_spanwise_in, link.horn_chordwise_in)
         delta3 = math.radians(link.delta3_deg)
         return cls(spanwise_in=-radius * math.sin(delta3), chordwise_in=radius * math.cos(delta3),
-                   length_in=link.swashplate_below_hub_in, stiffness_lb_per_in=link.stiffness_lb_per_in)
+                   length_in=link.swashplate_below_hub_in, stiffness_lb_per_in=link.stiffness_lb_per_in,
+                   precone_rad=precone_rad)
+
+    @property
+    def shaft_axis(self) -> np.ndarray:
+        """The shaft direction e_X in the blade's (coned) (e_r, e_t, e_x) components."""
+        return np.array([-math.sin(self.precone_rad), 0.0, math.cos(self.precone_rad)])
 
     # --- points in the blade's (e_r, e_t, e_x) components ---------------------------------------
     def horn_point(self, pitch_rad):
@@ -56,13 +73,16 @@ class PitchLinkGeometry:
         """Axial (aft) position of the swashplate end that leaves the link unstrained at this collective."""
         theta = np.asarray(commanded_collective_rad, dtype=float)
         c = self.chordwise_in
-        return c * np.sin(theta) + np.sqrt(self.length_in**2 - (c * (1.0 - np.cos(theta))) ** 2)
+        cone, sin_cone = math.cos(self.precone_rad), math.sin(self.precone_rad)
+        return c * np.sin(theta) * cone + np.sqrt(self.length_in**2 - (c * (1.0 - np.cos(theta))) ** 2
+                                                  - (c * np.sin(theta) * sin_cone) ** 2)
 
     def swashplate_point(self, commanded_collective_rad):
-        """Swashplate end: the zero-collective lateral position, moved along the shaft: (r, t, x)."""
+        """Swashplate end: aft of the zero-collective horn point along the shaft: (r, t, x) components."""
         theta = np.asarray(commanded_collective_rad, dtype=float)
         a, c = self.spanwise_in, self.chordwise_in
-        return np.stack([np.full_like(theta, a), np.full_like(theta, -c), self.swashplate_axial_in(theta)], axis=-1)
+        horn = np.stack([np.full_like(theta, a), np.full_like(theta, -c), np.zeros_like(theta)], axis=-1)
+        return horn + self.swashplate_axial_in(theta)[..., None] * self.shaft_axis
 
     def commanded_collective_rad(self, swashplate_axial_in):
         """Inverse of swashplate_axial_in (Newton; monotonic for |theta| < 80 deg)."""

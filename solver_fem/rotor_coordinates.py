@@ -5,7 +5,9 @@ relative to the shaft in shaft axes, or in hub axes with the shaft held), blade 
 Each blade coordinate is a motion of one of its nodes relative to the hub (the hub's rigid motion taken out),
 in hub axes, along that blade's own directions, the same list on every blade so the MBC applies:
 
-    translations: axial (e_r), flap (-e_X), lag (-e_t);  rotations: pitch (-s e_r), flap (s e_t), lag (-s e_X)
+    translations: axial (e_r), flap (-e_x), lag (-e_t);  rotations: pitch (-s e_r), flap (s e_t), lag (-s e_x)
+
+(e_r, e_t, e_x the blade's own axes, coned by the precone: rotor_layout; with no precone e_x = e_X.)
 
 - rigid single load path: the body's pitch (none with feathering locked);
 - rigid dual load path: the body's pitch, flap and lag rotations and flap and lag translations (its axial
@@ -26,7 +28,7 @@ import scipy.sparse.linalg as spla
 
 import solver_fem.fe as fe
 from solver_fem.fe.rotations import skew
-from solver_fem.rotor_layout import E_X, BladeNodes
+from solver_fem.rotor_layout import BladeNodes, blade_axial
 
 TRANSLATION, ROTATION = "translation", "rotation"
 AXIS_NAMES = {TRANSLATION: ("axial", "flap", "lag"), ROTATION: ("pitch", "flap_rotation", "lag_rotation")}
@@ -34,9 +36,10 @@ AXIS_NAMES = {TRANSLATION: ("axial", "flap", "lag"), ROTATION: ("pitch", "flap_r
 
 def blade_axes(kind: str, span, lead, rotation: int) -> np.ndarray:
     """The three directions (rows, hub axes) of a blade's translation or rotation coordinates."""
+    axial = blade_axial(span, lead, rotation)
     if kind == TRANSLATION:
-        return np.stack([span, -E_X, -lead])
-    return np.stack([-rotation * span, rotation * lead, -rotation * E_X])
+        return np.stack([span, -axial, -lead])
+    return np.stack([-rotation * span, rotation * lead, -rotation * axial])
 
 
 @dataclass(frozen=True)

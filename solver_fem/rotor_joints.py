@@ -2,10 +2,13 @@
 
 - Gimbal: a constant-velocity joint shaft-hub (translations and the twist about the shaft rigid, both tilts on
   the gimbal spring), driven at s Omega when the shaft is inertial (the hub turns at Omega relative to it).
+  The shaft node sits at the pivot and the hub node at the hub center (undersling along the shaft from the
+  pivot, rotor_layout): the joint attaches to the hub at the pivot, an offset of the hub node.
 - Swashplate: all-rigid shaft-swashplate joint, driven likewise (turns with the shaft, does not tilt with the
   gimbal); with the shaft held in the hub frame it is simply fixed.
 - Bearings (Table 2) as six-component connectors; infinite components are constraint equations. Rigid blades
-  join the hub (side a) and the cuff/blade body in blade axes (span, lead, s e_X). Elastic blades (DESIGN.md
+  join the hub (side a) and the cuff/blade body in blade axes (span, lead, span x lead: coned with the
+  precone). Elastic blades (DESIGN.md
   elastic stage): the inner bearing joins the yoke node at 2.5 in and the cuff root (axially free), the outer
   bearing the yoke tip and the cuff tip at 7.5 in (axially rigid), translations in the yoke's section axes
   there, rotations as the relative rotation vector (equal rotational stiffnesses, so its axes do not matter).
@@ -54,12 +57,19 @@ def _gimbal_stiffness(rotor: Rotor):
     return [INF, INF, INF, INF, tilt, tilt]
 
 
+def _pivot_on_hub(model: fe.Model, nodes: RotorNodes) -> np.ndarray:
+    """The gimbal pivot (the shaft node's position) as an offset in the hub node's reference triad."""
+    hub = nodes.hub
+    return model.reference_rotations[hub].T @ (model.reference_positions[nodes.shaft] - model.reference_positions[hub])
+
+
 def add_gimbal_and_swashplate(model: fe.Model, nodes: RotorNodes, rotor: Rotor, frame: int, drive_rate_rad_per_s: float,
                               held: bool) -> DriveJoints | None:
     """Gimbal (shaft-hub) and swashplate (shaft-swashplate) joints; with a held shaft the swashplate is fixed.
     Returns the drive joints on their own when they are driven (shaft inertial), else None."""
+    pivot = _pivot_on_hub(model, nodes)
     model.add(fe.Connectors(model, [[nodes.shaft, nodes.hub]], _gimbal_stiffness(rotor), axes=SHAFT_AXES,
-                            drive_rate_rad_per_s=drive_rate_rad_per_s))
+                            offset_b=pivot, drive_rate_rad_per_s=drive_rate_rad_per_s))
     if held:
         model.fix(nodes.swashplate)      # rigid on the held shaft: at rest in the hub frame
         return None
@@ -68,9 +78,11 @@ def add_gimbal_and_swashplate(model: fe.Model, nodes: RotorNodes, rotor: Rotor, 
     drive = fe.Model()
     drive.add_frame(model.frames[frame].angular_velocity_rad_per_s)
     shaft, swash, hub = 0, 1, 2
-    drive.add_nodes(np.zeros((1, 3)))
-    drive.add_nodes(np.zeros((2, 3)), frame=1)
-    drive.add(fe.Connectors(drive, [[shaft, hub]], _gimbal_stiffness(rotor), axes=SHAFT_AXES,
+    positions = model.reference_positions[[nodes.shaft, nodes.swashplate, nodes.hub]]
+    rotations = model.reference_rotations[[nodes.shaft, nodes.swashplate, nodes.hub]]
+    drive.add_nodes(positions[:1], rotations[:1])
+    drive.add_nodes(positions[1:], rotations[1:], frame=1)
+    drive.add(fe.Connectors(drive, [[shaft, hub]], _gimbal_stiffness(rotor), axes=SHAFT_AXES, offset_b=pivot,
                             drive_rate_rad_per_s=drive_rate_rad_per_s))
     drive.add(fe.Connectors(drive, [[shaft, swash]], [INF] * 6, axes=SHAFT_AXES,
                             drive_rate_rad_per_s=drive_rate_rad_per_s))
@@ -85,12 +97,12 @@ def _bearing_stiffness(bearing: Bearing):
 def add_rigid_blade_bearings(model: fe.Model, nodes: RotorNodes, rotor: Rotor, spans, leads,
                              lock_feathering: bool = False) -> None:
     """Hub-to-body bearings of rigid blades: the single load path's pitch bearing (rigid but feathering) or
-    the dual load path's inner and outer bearings, in blade axes (span, lead, s e_X)."""
-    s = rotor.rotation
+    the dual load path's inner and outer bearings, in blade axes (span, lead, span x lead); the hub node is
+    the hub center, where the spans start."""
     bodies = [b.body for b in nodes.blades]
     pairs = [[nodes.hub, body] for body in bodies]
-    axes = np.stack([np.stack([spans[k], leads[k], s * E_X], axis=1) for k in range(len(bodies))])
-    body_at = model.reference_positions[bodies]
+    axes = np.stack([np.stack([spans[k], leads[k], np.cross(spans[k], leads[k])], axis=1) for k in range(len(bodies))])
+    body_at = model.reference_positions[bodies] - model.reference_positions[nodes.hub]
     if rotor.load_path == "single":
         feather = INF if lock_feathering else rotor.single_load_path.feathering_stiffness_in_lb_per_rad
         model.add(fe.Connectors(model, pairs, [INF, INF, INF, feather, INF, INF], axes=axes, offset_a=body_at))

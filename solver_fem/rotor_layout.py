@@ -5,9 +5,16 @@ blade, the rigid blade body or the elastic yoke, cuff and blade chains with thei
 looked up here by its role.
 
 Blade k sits at azimuth psi_k = 2 pi k / N in the direction of rotation, measured from +Z (cases.results):
-span e_r = (0, -s sin psi_k, cos psi_k), lead (direction of motion) e_t = s e_X x e_r, s the rotation sign.
-A blade's section axes at zero pitch are (e_r, e_t, e_r x e_t = s e_X); nose-up pitch turns them about the
-pitch axis -s e_r (the leading edge goes upstream, -X).
+unconed span e_r0 = (0, -s sin psi_k, cos psi_k), lead (direction of motion) e_t = s e_X x e_r0, s the
+rotation sign. Precone beta_p (DESIGN.md elastic stage, A-PRECONE: positive upstream) turns the span about
+the lead axis toward -X: e_r = cos(beta_p) e_r0 - sin(beta_p) e_X, and the blade's own axial direction with
+it, e_x = s e_r x e_t = cos(beta_p) e_X + sin(beta_p) e_r0; e_t stays in the plane of rotation. A blade's
+section axes at zero pitch are (e_r, e_t, e_r x e_t = s e_x); nose-up pitch turns them about the (coned)
+pitch axis -s e_r (the leading edge goes upstream, toward -e_x).
+
+Undersling (A-UNDERSLING): the blades' reference lines meet at the hub center, `rotor.undersling_in` along
+the shaft from the gimbal pivot (the hub-frame origin), negative downstream: hub center = -undersling e_X.
+Every blade point sits at hub center + r e_r; the pivot stays at the origin.
 """
 
 from __future__ import annotations
@@ -21,12 +28,23 @@ from cases.schema import FemNumerics, Rotor
 E_X = np.array([1.0, 0.0, 0.0])
 
 
-def blade_directions(rotation: int, blade_count: int):
-    """(spans (N, 3), leads (N, 3)) in hub axes at zero deflection."""
+def blade_directions(rotation: int, blade_count: int, precone_rad: float = 0.0):
+    """(spans (N, 3), leads (N, 3)) in hub axes at zero deflection, the spans coned by precone_rad."""
     psi = 2.0 * np.pi * np.arange(blade_count) / blade_count
-    spans = np.stack([np.zeros_like(psi), -rotation * np.sin(psi), np.cos(psi)], axis=1)
-    leads = rotation * np.cross(E_X, spans)
+    unconed = np.stack([np.zeros_like(psi), -rotation * np.sin(psi), np.cos(psi)], axis=1)
+    leads = rotation * np.cross(E_X, unconed)
+    spans = np.cos(precone_rad) * unconed - np.sin(precone_rad) * E_X
     return spans, leads
+
+
+def blade_axial(span, lead, rotation: int):
+    """The blade's own axial direction e_x = s e_r x e_t (e_X without precone, coned with the span), (..., 3)."""
+    return rotation * np.cross(span, lead)
+
+
+def hub_center(rotor: Rotor) -> np.ndarray:
+    """Where the blades' reference lines meet, in hub axes from the gimbal pivot: undersling along the shaft."""
+    return -rotor.undersling_in * E_X
 
 
 def section_axes(span, lead, rotation: int, pitch_rad=0.0):
@@ -34,7 +52,7 @@ def section_axes(span, lead, rotation: int, pitch_rad=0.0):
 
     pitch_rad may be an array (one triad per value, (..., 3, 3))."""
     t = np.asarray(pitch_rad, dtype=float)[..., None]
-    chord = np.cos(t) * lead - np.sin(t) * E_X
+    chord = np.cos(t) * lead - np.sin(t) * blade_axial(span, lead, rotation)
     normal = np.cross(span, chord)
     return np.stack([np.broadcast_to(span, chord.shape), chord, normal], axis=-1)
 

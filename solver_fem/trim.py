@@ -178,14 +178,25 @@ def _bordered_newton(rotor, state, theta, inflow, links, solve_collective, unifo
 
 def quasi_static_predictor(rotor: FeRotor, subcase: SubCase, speed_kt: float, collective_rad: float,
                            solve_collective: bool = True, uniform_inflow: bool = False, max_iterations: int = 40,
-                           initial: fe.State | None = None):
+                           initial: fe.State | None = None, _softened: bool = False):
     """Steady state in the hub frame with zero torque: (state, collective, inflow, dQ/dtheta, iterations).
 
     Newton on the free DOF increments, the constraint multipliers, the collective and the inflow: the
     assembled tangent and constraint Jacobian (sparse LU), bordered by difference columns for collective
     (the pitch links alone change with it) and inflow (the lifting line alone) and the torque and momentum
     rows (complex steps of the lifting line's loads), solved through the Schur complement of the two
-    controls. initial (default: the reference configuration with the blades at the collective) starts it."""
+    controls. initial (default: the reference configuration with the blades at the collective) starts it;
+    a cold start on elastic blades converges first with their shear softened, then with their own."""
+    if initial is None and rotor.elastic is not None and not _softened:
+        # a cold start on elastic blades: first with the shear softened, then on from there with the model's
+        # own (elastic_blades.START_SHEAR_TO_AXIAL_STIFFNESS says why)
+        with rotor.elastic.softened_shear():
+            initial, collective_rad, _, _, first = quasi_static_predictor(rotor, subcase, speed_kt, collective_rad,
+                                                                          solve_collective, uniform_inflow,
+                                                                          max_iterations, _softened=True)
+        state, theta, inflow, sensitivity, iterations = quasi_static_predictor(
+            rotor, subcase, speed_kt, collective_rad, solve_collective, uniform_inflow, max_iterations, initial)
+        return state, theta, inflow, sensitivity, first + iterations
     m = rotor.model
     free = m.free_dofs
     nf = free.size

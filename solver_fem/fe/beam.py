@@ -203,6 +203,12 @@ class BeamElements:
         self.terms = [self._elastic.as_term(),
                       ForceTerm(self._inertial_forces, True, True, frame_tangents=self._inertia_tangents)]
 
+    def set_stiffness(self, section):
+        """Replace the section's stiffnesses (same elements, inertias kept; the reference stays stress free):
+        for a continuation on stiffness, e.g. a softer shear to start a static iteration."""
+        self.section = section.broadcast(self.section.mass_per_length.shape[0])
+        self._elastic.stiffness = self._quadrature_stiffness()
+
     # ----- stiffness ----------------------------------------------------
     def _section_stiffness(self):
         """6x6 section stiffness about the reference line at each stiffness point, (n_elements, n_points, 6, 6)."""
