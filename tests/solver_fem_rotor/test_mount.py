@@ -237,3 +237,31 @@ def test_reversing_rotation_leaves_eigenvalues_unchanged_with_undersling_and_pre
     base = _eigenvalues(variant(name, speeds=[speed], rotor=rotor))
     mirrored = _eigenvalues(variant(name, speeds=[speed], rotor=dict(rotor, rotation=-1)))
     assert np.abs(base - mirrored).max() <= 1e-6 * np.abs(base).max()
+
+
+# ----- Figs. 11 and 12 (C81 tables and unsteady aerodynamics: skipped until solver_fem runs them) ---------------
+def _paper_member_or_skip(member_id: str):
+    (sc,) = resolve(member_id)
+    try:
+        build_fe_rotor(sc, airframe="held")
+    except solver_fem.UnsupportedFeature as exc:
+        pytest.skip(f"solver_fem does not run {member_id} yet: {exc}")
+    return sc
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("figure,members,paper", [
+    ("fig11_undersling[undersling_in={}]", (0.0, -0.96, -1.92, 0.96, 1.92), (174.0, 183.0, 196.0, 169.0, 168.0)),
+    ("fig12_precone[precone_deg={}]", (0.0, 2.5, 5.0), (183.0, 176.0, 169.0)),
+])
+def test_undersling_and_precone_move_the_flutter_speed_the_way_the_paper_says(figure, members, paper, tools):
+    """The paper: undersling raises the wing-beam flutter speed, oversling lowers it; precone lowers it. The
+    signs of the changes from the first member are the check (the values are reported, not tuned: the
+    substitute airfoil tables shift every absolute value)."""
+    speeds = []
+    for value in members:
+        sc = _paper_member_or_skip(figure.format(value))
+        speeds.append(tools.flutter_speed(tools.follow(solver_fem.analyze(sc), "wing_beam")))
+    assert None not in speeds, speeds
+    for speed, reference in zip(speeds[1:], paper[1:]):
+        assert np.sign(speed - speeds[0]) == np.sign(reference - paper[0]), (speeds, paper)
