@@ -56,13 +56,15 @@ BLADE_QUANTITIES = (
     BladeQuantity("lag", "in", "tip lag displacement in the gimbal-fixed hub frame, positive opposite to rotation",
                   "lag", "tip", False),
     BladeQuantity("pitch", "rad", "feathering of the cuff/blade at the pitch-horn station relative to the hub, "
-                  "nose up", "pitch", "pitch horn", False),
+                  "nose up: on elastic blades the section's rotation about its own span axis at the trim state, "
+                  "on rigid blades the body's rotation about the pitch axis", "pitch", "pitch horn", False),
     BladeQuantity("flap_mid", "in", "flap displacement of the pitch axis at 0.5 R in the gimbal-fixed hub frame, "
                   "positive upstream", "flap", "0.5 R", True),
     BladeQuantity("lag_mid", "in", "lag displacement of the pitch axis at 0.5 R in the gimbal-fixed hub frame, "
                   "positive opposite to rotation", "lag", "0.5 R", True),
-    BladeQuantity("twist", "rad", "elastic twist at the tip: the tip section's rotation about the span relative to "
-                  "the pitch-horn section, nose up, built-in twist excluded", "pitch", "tip", True),
+    BladeQuantity("twist", "rad", "elastic twist at the tip: the tip section's rotation about its own span axis "
+                  "relative to the pitch-horn section's (as pitch), nose up, built-in twist excluded", "pitch", "tip",
+                  True),
 )
 """Every per-blade quantity with its unit, meaning, motion family and station (DESIGN.md "Results")."""
 

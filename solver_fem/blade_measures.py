@@ -5,10 +5,13 @@ All in the gimbal-fixed hub frame (the hub node's axes), relative to the hub's r
 - flap, lag: displacement of the pitch-axis point at the tip (flap_mid, lag_mid: at 0.5 R) along -e_X
   (upstream) and -e_t (opposite to rotation); on an elastic blade the point is interpolated within its beam
   element by the element's shape functions, on a rigid blade it moves with the body;
-- pitch: rotation of the horn node (the cuff at 2.5 in, or the rigid body) about the pitch axis -s e_r;
-- twist: rotation of the tip node about the pitch axis minus that of the horn node (elastic blades).
-Rotation measures are linearized as e . (delta theta_node - delta theta_hub) with e the pitch axis in hub axes
-(exact for the pitch of a blade turned about its pitch axis alone).
+- pitch: rotation of the horn node (the cuff at 2.5 in) about its own span axis at the state (the pitch axis
+  -s e_r carried by the node's turn from its reference triad), or of the rigid body about the pitch axis;
+- twist: the same rotation of the tip node minus that of the horn node (elastic blades).
+Rotation measures are linearized as e . (delta theta_node - delta theta_hub) with e that axis in hub axes. The
+section's own axis matters with precone: the yoke flattens the coned blade, and a cuff flapped 4 deg below its
+coned pitch axis lags about its flapped normal, which about the undeformed axis would read as 0.07 rad of
+feathering per unit lag.
 With precone (DESIGN.md elastic stage) flap and lag keep these hub-frame directions, the pitch axis is the
 coned span, and displacements are measured from the undeformed coned blade (whose points lie at the hub
 center + r e_r); the steady coning is the tip tangent's angle from the plane of rotation, precone included.
@@ -80,6 +83,14 @@ def _rotation_rows(rotor, state: fe.State, node: int) -> np.ndarray:
     return state.rotations[rotor.nodes.hub].T @ rows
 
 
+def _feathering_rows(rotor, state: fe.State, node: int, pitch_axis: np.ndarray, elastic: bool) -> np.ndarray:
+    """(n_dofs,): the node's rotation increment relative to the hub about the section's span axis: on an
+    elastic blade its own span axis now (the pitch axis carried by the node's turn from its reference triad),
+    on a rigid blade the undeformed pitch axis (cases.results "pitch"), in hub axes."""
+    axis = _turn_from_reference(rotor, state, node) @ pitch_axis if elastic else pitch_axis
+    return axis @ _rotation_rows(rotor, state, node)
+
+
 def measure_rows(rotor, state: fe.State, k: int, quantities) -> np.ndarray:
     """(len(quantities), n_dofs): the linearized blade-k quantities (cases.results names: flap, lag, pitch,
     flap_mid, lag_mid, twist) as functionals of the DOF increment."""
@@ -92,9 +103,10 @@ def measure_rows(rotor, state: fe.State, k: int, quantities) -> np.ndarray:
             station = rotor.radius_in * (MID_SPAN_FRACTION if q.endswith("_mid") else 1.0)
             out.append(flap_lag[0 if q.startswith("flap") else 1] @ _point_rows(rotor, state, k, station))
         elif q == "pitch":
-            out.append(pitch_axis @ _rotation_rows(rotor, state, blade.horn))
+            out.append(_feathering_rows(rotor, state, blade.horn, pitch_axis, blade.elastic))
         elif q == "twist":
-            out.append(pitch_axis @ (_rotation_rows(rotor, state, blade.tip) - _rotation_rows(rotor, state, blade.horn)))
+            out.append(_feathering_rows(rotor, state, blade.tip, pitch_axis, blade.elastic)
+                       - _feathering_rows(rotor, state, blade.horn, pitch_axis, blade.elastic))
         else:
             raise ValueError(f"unknown blade quantity {q!r}")
     return np.array(out)

@@ -94,10 +94,12 @@ class ModalBlade:
         return self.beam.spring_energy(self.coordinates(q, collective), tilt, collective)
 
     def _rotation_rows(self, q, collective, station) -> np.ndarray:
-        """Angular increment about the span of a station's section per unit q: (dT T^T)_zy, (n,)."""
+        """Angular increment of a station's section about its own (deformed) span axis per unit q: the axial
+        vector of dT T^T (blade-frame axes) along the triad's first column, (n,)."""
         T = self.beam.triad_at(self.coordinates(q, collective), station)
         dT = complex_jacobian(lambda x: self.beam.triad_at(self.coordinates(x, collective), station), q)
-        return np.einsum("ijn,kj->nik", dT, T)[:, 2, 1]
+        w = np.einsum("ijn,kj->nik", dT, T)
+        return np.stack([w[:, 2, 1], w[:, 0, 2], w[:, 1, 0]], -1) @ T[:, 0]
 
     def named_rows(self, q, collective) -> dict[str, np.ndarray]:
         at = self.beam.measure

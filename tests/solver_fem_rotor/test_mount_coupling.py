@@ -46,38 +46,40 @@ def modal_trim(precone_deg: float) -> dict:
     return solver_modal.analyze(fig7(precone_deg)).trim.iloc[0].to_dict()
 
 
-PARITY = 0.06
-"""Relative band of the two solvers' K_pz at zero precone. Measured at Fig. 7, 180 kt: 4.1 % (fem -0.02184,
-modal -0.02098). Both are converged (fem 12 vs 24 elements < 0.01 %, GA = EA or 100 EA < 0.01 %; modal 3..8
-flap modes and 11..44 elements < 0.1 %), and the difference is a modeling one, localized in the pitch-link
-path: it is zero at zero collective, 4.1 % in vacuum at the same 41-deg collective (so not the air loads, nor
-the trim), 6.6 % at 10 % rotor speed (so not the centrifugal terms), 0.6 % with the link softened 20x and -4.8
-% (sign reversed) with it stiffened 100x. K_pz here is the 2 % pitch component of a cuff rotation of 0.95 rad
-per unit lag, and the link's geometric stiffness under its 49-lb preload (vacuum, 41 deg) sets two thirds of
-it (without it solver_fem gives -0.068), so a 2 % difference in the second-order kinematics of the horn point
-(the composition of pitch and lag of the horn arm under the link load: geometrically exact in solver_fem,
-moderate-deflection in solver_modal) accounts for it. 6 % holds the measured difference with a margin; a
-wrong horn, link or precone geometry moves K_pz by tens of percent (delta3 0: -0.034)."""
+PARITY_ABS = 0.0015
+"""Band (rad/rad) of the two solvers' K_pz at each precone. Measured at Fig. 7, 180 kt, feathering about the horn
+section's own span axis (cases.results "pitch"): fem -0.02134 / -0.01502 / -0.00882 against modal -0.02033 /
+-0.01405 / -0.00800 at 0 / 2.5 / 5 deg, a nearly constant offset (1.0e-3, 0.97e-3, 0.82e-3). Both are
+converged (fem 12 vs 24 elements < 0.01 %, GA = EA or 100 EA < 0.01 %; modal 3..8 flap modes and 11..44
+elements < 0.1 %); the offset is a modeling one, localized in the pitch-link path at zero precone: it is zero
+at zero collective, the same in vacuum at the 41-deg collective (so not the air loads, nor the trim), present
+at 10 % rotor speed (so not the centrifugal terms), 0.6 % with the link softened 20x and sign-reversed with it
+stiffened 100x. K_pz is the 2 % pitch component of a cuff rotation of 0.95 rad per unit lag, and the link's
+geometric stiffness under its 49-lb preload sets two thirds of it, so a 2 % difference in the second-order
+kinematics of the horn arm under the link load (geometrically exact in solver_fem, moderate-deflection in
+solver_modal) accounts for it. 1.5e-3 holds that offset with a margin; a wrong horn, link or precone geometry
+moves K_pz by 1e-2 or more (delta3 0: -0.034)."""
+
+PRECONE_EFFECT = 0.05
+"""Relative band of the precone's effect K_pz(5 deg) - K_pz(0): measured +0.01252 (fem) and +0.01233 (modal),
+1.5 % apart: the link-path offset above cancels in the difference, leaving two formulations' flattened-blade
+kinematics, which should agree as well as their coning does (0.762 vs 0.750 deg at 5 deg, 1.6 %)."""
 
 
-PRECONE_FINDING = (
-    "finding (issue 13): with precone the two solvers' K_pz part: fem +0.0193 / +0.0602 at 2.5 / 5 deg against "
-    "modal -0.0212 / -0.0216. The yoke flattens the coned blade (coning 0.76 deg at 5 deg precone), so the cuff "
-    "sits flapped 4.2 deg below its coned pitch axis; in solver_fem's geometrically exact beam it lags about its "
-    "own (flapped) normal, nearly the shaft axis (horn rotation per unit lag: -0.948 about X, -0.0225 about the "
-    "span, hub axes), and the horn's rotation measured about the undeformed coned pitch axis (cases.results) "
-    "picks up sin(4.2 deg) x 0.948 = 0.07 of lag rotation; solver_modal's second-order kinematics do not (its "
-    "lag rotation stays about the coned frame's normal). About the horn's deformed axis fem gives -0.0088 at 5 deg."
-)
-
-
-@pytest.mark.parametrize("precone_deg", [0.0, pytest.param(2.5, marks=pytest.mark.xfail(reason=PRECONE_FINDING,
-                                                                                              strict=True)),
-                                         pytest.param(5.0, marks=pytest.mark.xfail(reason=PRECONE_FINDING,
-                                                                                    strict=True))])
+@pytest.mark.parametrize("precone_deg", PRECONES)
 def test_pitch_lag_coupling_agrees_with_solver_modal(precone_deg):
     fem, modal = fem_trim(precone_deg), modal_trim(precone_deg)
     # the same trim: collective to 0.01 deg (measured: 2e-4 deg at 0, 6e-3 deg at 5 deg precone)
     assert fem["collective_deg"] == pytest.approx(modal["commanded_collective_deg"], abs=0.01)
-    assert fem["pitch_lag_coupling"] == pytest.approx(modal["pitch_lag_coupling"], rel=PARITY)
+    assert fem["pitch_lag_coupling"] == pytest.approx(modal["pitch_lag_coupling"], abs=PARITY_ABS)
     assert fem["pitch_lag_coupling"] < 0.0 and modal["pitch_lag_coupling"] < 0.0
+
+
+def test_precone_changes_the_pitch_lag_coupling_alike_in_both_solvers():
+    """Precone raises K_pz in both (toward lag back, pitch down), against the hinge mechanism the paper invokes
+    (tests/solver_modal/test_modal_hub_geometry.py derives it): the finding is the model's, not one
+    formulation's."""
+    fem = fem_trim(5.0)["pitch_lag_coupling"] - fem_trim(0.0)["pitch_lag_coupling"]
+    modal = modal_trim(5.0)["pitch_lag_coupling"] - modal_trim(0.0)["pitch_lag_coupling"]
+    assert fem > 0 and modal > 0
+    assert fem == pytest.approx(modal, rel=PRECONE_EFFECT)

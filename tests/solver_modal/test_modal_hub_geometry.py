@@ -125,19 +125,23 @@ def hinge_estimate(sc, trim) -> float:
     return moment / (r.pitch_link.stiffness_lb_per_in * r.pitch_link.horn_chordwise_in**2)
 
 
-def test_precone_barely_changes_the_pitch_lag_coupling_of_the_dual_load_path():
+def test_precone_moves_the_pitch_lag_coupling_against_the_hinge_mechanism():
     """Finding (issue 13): on the Table 4 dual load path the cuff/blade feathers on two bearings that pass forces,
     not moments, at points on its pitch axis, so the steady flap moment reaches the cuff as forces on the axis,
-    whose moment about the axis vanishes at first order: the hinge mechanism above is absent. What precone adds
-    to K_pz in this model is second order. Measured at 180 kt: K_pz -0.01635 (0 deg), -0.01661 (2.5 deg),
-    -0.01701 (5 deg), the change -6.6e-4 at 5 deg against a hinge estimate of -0.136 (coning 0.85 deg); the base
-    value comes from the lag kinematics of the pitched, twisted blade, not from precone."""
+    whose moment about the axis vanishes at first order: the hinge mechanism above is absent. What precone does
+    to K_pz here comes instead from the flattened blade (the yoke bends the coned blade toward the plane of
+    rotation, coning 0.85 deg at 5 deg precone) and acts the other way, an order of magnitude smaller. Measured
+    at 180 kt (feathering about the horn section's own span axis, cases.results "pitch"): K_pz -0.0139 (0 deg),
+    -0.0077 (2.5 deg), -0.0017 (5 deg), the change +0.0123 at 5 deg against a hinge estimate of -0.136.
+    solver_fem's geometrically exact beams give the same change on the Fig. 7 model to 2 %
+    (tests/solver_fem_rotor/test_mount_coupling.py), so it is the model's, not one formulation's."""
     sc0, base = fig12_trim(0.0)
     sc5, coned = fig12_trim(5.0)
     change = coned["pitch_lag_coupling"] - base["pitch_lag_coupling"]
     estimate = hinge_estimate(sc5, coned)
     assert estimate < 0 and coned["coning_deg"] < 5.0     # the blade flattens below its precone
-    assert abs(change) < 0.01 * abs(estimate), (change, estimate)
+    # opposite sign, and under a fifth of the hinge estimate's size (measured 0.09 of it)
+    assert change > 0 and change < 0.2 * abs(estimate), (change, estimate)
 
 
 # --- Figs. 11 and 12: the flutter trends beside the paper's ----------------------------------------------------
