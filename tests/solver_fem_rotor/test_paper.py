@@ -5,6 +5,12 @@ read by eye and narrow enough to catch a wrong trend: "about 120 kt" -> 110 to
 130 kt, "about 50 kt" -> 40 to 60 kt (the paper's sweeps have 10-kt steps).
 Nothing is tuned toward these numbers; the measured values are listed in
 solver_fem/README.md.
+
+The Fig. 3 sweep (four delta3 values) and the Fig. 6 pair cost about 110 s each
+on two loaded cores, so they run with -m slow; the default run still holds
+solver_fem to these figures through the parity suite (tests/parity: Fig. 3 at
+delta3 = -15 deg and Fig. 6 against solver_modal, whose own tests hold it to the
+paper's values).
 """
 
 from __future__ import annotations
@@ -23,6 +29,7 @@ def _flutter(tools, subcase_id, coordinate):
     return tools.flutter_speed(tools.follow(result, coordinate))
 
 
+@pytest.mark.slow
 def test_fig3_more_negative_delta3_lowers_the_flutter_speed(tools):
     speeds = [_flutter(tools, FIG3.format(d), "pylon_pitch") for d in (0, -15, -30, -45)]
     assert all(s is not None for s in speeds)
@@ -32,6 +39,7 @@ def test_fig3_more_negative_delta3_lowers_the_flutter_speed(tools):
     assert 40.0 < speeds[3] < 60.0
 
 
+@pytest.mark.slow
 def test_fig3_pylon_mode_trends(tools):
     track = tools.follow(tools.analyzed(FIG3.format(-15)), "pylon_pitch")
     frequencies = [f for _, f, _, _ in track]
@@ -73,8 +81,8 @@ def test_fig5_pylon_stiffness_effect(tools):
     assert stiff_track[-1][1] / base_track[-1][1] - 1.0 == pytest.approx(0.17, abs=0.03)
 
 
-@pytest.mark.parametrize("accounting", ["remove_lumped_mass",
-                                        pytest.param("add_on_top", marks=pytest.mark.slow)])
+@pytest.mark.slow
+@pytest.mark.parametrize("accounting", ["remove_lumped_mass", "add_on_top"])
 def test_fig6_wing_beam_mode_goes_unstable(tools, accounting):
     subcase_id = FIG6.format(accounting)
     result = tools.analyzed(subcase_id)
