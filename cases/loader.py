@@ -13,13 +13,17 @@ from typing import Any
 from . import airframe_table
 from .c81 import read_c81
 from .errors import CaseError
-from .schema import SECTIONS, CaseInfo, Model, Numerics, Reference
+from .schema import CROSS_FIELD_BOUNDS, SECTIONS, CaseInfo, Model, Numerics, Reference
 from .validate import build, field_types, unwrap_optional
 
 NOT_INHERITED = ("case", "sweep", "reference", "extends")
 """Top-level keys that describe one file and never pass to a child."""
 
 TOP_LEVEL_KEYS = ("extends", "case", "sweep", "reference", "numerics", *SECTIONS)
+
+DATA_DIR = Path(__file__).resolve().parent / "data"
+PACKAGED = {"paper": DATA_DIR / "paper", "verification": DATA_DIR / "verification"}
+"""`extends = "paper:ID"` (or "verification:ID") names a packaged case by id, from a case file anywhere."""
 
 PATH_KEYS = {("airframe", "modal", "modes_file")}
 """Keys whose string value is a file path, resolved against the file that sets it."""
@@ -90,8 +94,28 @@ def read_toml(path: Path) -> dict:
             return tomllib.load(handle)
     except FileNotFoundError:
         raise CaseError(path, None, "file not found") from None
+    except IsADirectoryError:
+        raise CaseError(path, None, "is a directory; expected a TOML case file") from None
+    except OSError as exc:
+        raise CaseError(path, None, f"cannot be read ({exc.strerror or exc}); expected a readable TOML file") from None
+    except UnicodeDecodeError as exc:
+        raise CaseError(path, None, f"not UTF-8 text (byte 0x{exc.object[exc.start]:02x} at offset {exc.start}); "
+                        "expected a TOML file, which is UTF-8") from None
     except tomllib.TOMLDecodeError as exc:
         raise CaseError(path, None, f"not valid TOML: {exc}") from None
+
+
+def parent_path(child: Path, parent: str) -> Path:
+    """The file an `extends` value names: "paper:ID" or "verification:ID" (a packaged case by id), else a path
+    relative to the child's directory."""
+    kind, colon, name = parent.partition(":")
+    if colon and kind in PACKAGED:
+        candidate = PACKAGED[kind] / f"{name}.toml"
+        if not candidate.is_file():
+            known = ", ".join(p.stem for p in sorted(PACKAGED[kind].glob("*.toml")))
+            raise CaseError(child, "extends", f"no {kind} case '{name}'; expected one of: {known}")
+        return candidate.resolve()
+    return (child.parent / parent).resolve()
 
 
 def extends_chain(path: Path) -> list[tuple[Path, dict]]:
@@ -106,15 +130,16 @@ def extends_chain(path: Path) -> list[tuple[Path, dict]]:
             raise CaseError(child, "extends", f"cycle in the extends chain: {loop}")
         if not current.is_file():
             if child is None:
-                raise CaseError(current, None, "file not found")
+                raise CaseError(current, None, "is a directory; expected a TOML case file" if current.is_dir()
+                                else "file not found")
             raise CaseError(child, "extends", f"parent case '{current}' does not exist")
         seen.append(current)
         data = read_toml(current)
         parent = data.get("extends")
         if parent is not None and not isinstance(parent, str):
-            raise CaseError(current, "extends", f"expected a relative path string, found {parent!r}")
+            raise CaseError(current, "extends", f"expected a relative path or \"paper:CASE_ID\", found {parent!r}")
         chain.append((current, data))
-        child, current = current, (current.parent / parent).resolve() if parent else None
+        child, current = current, parent_path(current, parent) if parent else None
     return chain[::-1]
 
 
@@ -302,7 +327,22 @@ def build_model(data: dict, where, path: Path) -> Model:
                         "collective")
     if aero.section_model == "c81":
         _check_airfoils(aero, where)
-    return Model(**sections)
+    model = Model(**sections)
+    _check_cross_field_bounds(model, where)
+    return model
+
+
+def _check_cross_field_bounds(model: Model, where) -> None:
+    """Every bound of schema.CROSS_FIELD_BOUNDS that is in force, with its reason quoted when it fails."""
+    for bound in CROSS_FIELD_BOUNDS:
+        if not bound.applies(model):
+            continue
+        limit = bound.limit(model)
+        for value in bound.values(model):
+            if bound.broken_by(value, limit):
+                raise CaseError(where(bound.key), bound.key,
+                                f"value {value!r} out of range; expected {bound.relation.replace('x', 'value')} "
+                                f"{bound.expected} = {limit:.6g} {bound.unit} here ({bound.why})")
 
 
 @functools.lru_cache(maxsize=64)

@@ -11,7 +11,7 @@ from pathlib import Path
 from typing import Any, Callable
 
 from .errors import CaseError
-from .schema import Distribution
+from .schema import MAGNITUDE_LIMIT, Distribution
 
 Provenance = Callable[[str], Path | None]
 """Maps a dotted key path to the file that set it (None if no file did)."""
@@ -78,7 +78,15 @@ def convert(tp: Any, value: Any, key: str, where: Provenance, meta: dict | Any =
         if not isinstance(value, list):
             raise CaseError(where(key), key, f"expected {_type_name(tp)}, found {value!r}")
         item_type = typing.get_args(tp)[0]
-        return tuple(convert(item_type, v, f"{key}[{i}]", lambda _k, k=key: where(k), meta) for i, v in enumerate(value))
+        if meta.get("min_items") is not None and len(value) < meta["min_items"]:
+            raise CaseError(where(key), key, f"found {len(value)} values; expected at least {meta['min_items']} "
+                            f"({meta.get('why')})")
+        items = tuple(convert(item_type, v, f"{key}[{i}]", lambda _k, k=key: where(k), meta)
+                      for i, v in enumerate(value))
+        if meta.get("increasing") and any(b <= a for a, b in zip(items, items[1:])):
+            raise CaseError(where(key), key, f"found {list(value)}; expected strictly increasing values "
+                            f"({meta.get('why')})")
+        return items
     return _scalar(tp, value, key, where, meta)
 
 
@@ -97,6 +105,12 @@ def _scalar(tp: Any, value: Any, key: str, where: Provenance, meta: dict) -> Any
         value = float(value)
         if math.isnan(value):
             raise CaseError(where(key), key, "expected a number, found nan")
+        if math.isinf(value) and not meta.get("allow_inf"):
+            raise CaseError(where(key), key, f"expected a finite number, found {value!r}"
+                            " (only bearing stiffness components may be inf, meaning locked)")
+    if tp in (int, float) and math.isfinite(value) and abs(value) > MAGNITUDE_LIMIT:
+        raise CaseError(where(key), key, f"value {value!r} is beyond the range of the case language; expected "
+                        f"|value| <= {MAGNITUDE_LIMIT:g} (a larger number is a typo or an overflow)")
     _check_bounds(value, key, where, meta)
     return value
 
@@ -108,22 +122,28 @@ def _check_bounds(value: Any, key: str, where: Provenance, meta: dict) -> None:
     if choices is not None and value not in choices:
         raise CaseError(where(key), key, f"value {value!r} is not allowed; expected one of {list(choices)}")
     if isinstance(value, (int, float)) and not isinstance(value, bool):
-        if meta.get("gt") is not None and not value > meta["gt"]:
-            raise CaseError(where(key), key, f"non-physical value {value!r}{unit_text}; expected > {meta['gt']}")
-        if meta.get("ge") is not None and not value >= meta["ge"]:
-            raise CaseError(where(key), key, f"non-physical value {value!r}{unit_text}; expected >= {meta['ge']}")
-        if meta.get("le") is not None and not value <= meta["le"]:
-            raise CaseError(where(key), key, f"value {value!r}{unit_text} out of range; expected <= {meta['le']}")
+        reason = f" ({meta['why']})" if meta.get("why") else ""
+        for bound, holds, text in (("gt", lambda b: value > b, "non-physical value {v}; expected > {b}"),
+                                   ("ge", lambda b: value >= b, "non-physical value {v}; expected >= {b}"),
+                                   ("lt", lambda b: value < b, "value {v} out of range; expected < {b}"),
+                                   ("le", lambda b: value <= b, "value {v} out of range; expected <= {b}")):
+            if meta.get(bound) is not None and not holds(meta[bound]):
+                raise CaseError(where(key), key, text.format(v=f"{value!r}{unit_text}", b=meta[bound]) + reason)
+
+
+_NON_NEGATIVE = {"ge": 0.0, "why": "a stiffness cannot be negative"}
+"""Every spanwise distribution of the schema is a stiffness (Table 4)."""
 
 
 def _distribution(value: Any, key: str, where: Provenance, meta: dict) -> Distribution:
     if isinstance(value, (int, float)) and not isinstance(value, bool):
-        number = _scalar(float, value, key, where, {**meta, "ge": 0.0})
+        number = _scalar(float, value, key, where, {**meta, **_NON_NEGATIVE})
         return Distribution(station_in=(0.0,), value=(number,))
     if not isinstance(value, dict) or set(value) != {"station_in", "value"}:
         raise CaseError(where(key), key, f"expected {_type_name(Distribution)}, found {value!r}")
-    stations = convert(tuple[float, ...], value["station_in"], f"{key}.station_in", where, {"ge": 0.0})
-    numbers = convert(tuple[float, ...], value["value"], f"{key}.value", where, {"ge": 0.0})
+    stations = convert(tuple[float, ...], value["station_in"], f"{key}.station_in", where,
+                       {"ge": 0.0, "why": "a station is measured outboard from the hub center"})
+    numbers = convert(tuple[float, ...], value["value"], f"{key}.value", where, {**meta, **_NON_NEGATIVE})
     if len(stations) != len(numbers) or not stations:
         raise CaseError(where(key), key, f"station_in and value must have the same non-zero length "
                         f"(found {len(stations)} and {len(numbers)})")
