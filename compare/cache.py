@@ -5,7 +5,11 @@ The key covers the physical model and that solver's numerics section
 package and of the shared `cases` package, so editing one solver's settings or code re-runs that solver only and
 the other solver's entries stay valid. Entries are pickles written atomically
 (write to a temporary file, then rename), so parallel runs sharing a cache
-directory never read half a file.
+directory never read half a file, and an interrupted write leaves no entry.
+
+Where it lives by default: ``$WHIRLPAIR_CACHE_DIR`` if set, else
+``$XDG_CACHE_HOME/whirlpair``, else ``~/.cache/whirlpair`` (one cache per user,
+whatever the working directory); ``--cache-dir`` overrides it.
 """
 
 from __future__ import annotations
@@ -22,9 +26,21 @@ from typing import Any
 from cases.hashing import solver_hash
 from cases.loader import SubCase
 
-DEFAULT_CACHE_DIR = Path(".whirlpair-cache")
-FORMAT = "whirlpair-cache-1"
-"""Bumped when the pickled outcome's layout changes, so old entries simply miss."""
+FORMAT = "whirlpair-cache-2"
+"""Bumped when the pickled outcome's layout or meaning changes, so old entries simply miss (2: statuses partial
+and failed for results with dropped airspeeds, recorded warnings)."""
+
+
+def default_cache_dir() -> Path:
+    """The per-user cache: $WHIRLPAIR_CACHE_DIR, else $XDG_CACHE_HOME/whirlpair, else ~/.cache/whirlpair."""
+    if os.environ.get("WHIRLPAIR_CACHE_DIR"):
+        return Path(os.environ["WHIRLPAIR_CACHE_DIR"]).expanduser()
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    return Path(base) / "whirlpair"
+
+
+class CacheDirError(OSError):
+    """The cache directory cannot be used (it is a file, or not writable); the message names it."""
 
 
 @lru_cache(maxsize=None)
@@ -55,8 +71,27 @@ def cache_key(subcase: SubCase, solver: str, module: str) -> str:
 class ResultCache:
     """Outcomes by cache key under one directory; ``ResultCache(None)`` is a cache that never hits."""
 
-    def __init__(self, directory: Path | str | None = DEFAULT_CACHE_DIR):
+    def __init__(self, directory: Path | str | None):
         self.directory = None if directory is None else Path(directory)
+
+    def check(self) -> None:
+        """Make the directory and prove it writable, before any computing; CacheDirError names what is wrong."""
+        if self.directory is None:
+            return
+        try:
+            self.directory.mkdir(parents=True, exist_ok=True)
+            handle, probe = tempfile.mkstemp(dir=self.directory, suffix=".probe")
+            os.close(handle)
+            os.unlink(probe)
+        except FileExistsError:
+            raise CacheDirError(f"{self.directory} is not a directory (a file is in the way); expected a directory "
+                                "for the result cache") from None
+        except NotADirectoryError:
+            raise CacheDirError(f"{self.directory}: a part of the path is a file; expected a directory path") \
+                from None
+        except OSError as exc:
+            raise CacheDirError(f"{self.directory} cannot be used ({exc.strerror or exc}); expected a writable "
+                                "directory") from None
 
     def _path(self, key: str) -> Path:
         return self.directory / key[:2] / f"{key}.pkl"
@@ -76,6 +111,13 @@ class ResultCache:
         path = self._path(key)
         path.parent.mkdir(parents=True, exist_ok=True)
         handle, temporary = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
-        with os.fdopen(handle, "wb") as out:
-            pickle.dump(value, out, protocol=pickle.HIGHEST_PROTOCOL)
-        os.replace(temporary, path)
+        try:
+            with os.fdopen(handle, "wb") as out:
+                pickle.dump(value, out, protocol=pickle.HIGHEST_PROTOCOL)
+            os.replace(temporary, path)
+        except BaseException:  # Ctrl-C or a full disk mid-write: no half entry, no stray temporary
+            try:
+                os.unlink(temporary)
+            except FileNotFoundError:
+                pass
+            raise

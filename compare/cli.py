@@ -7,13 +7,15 @@ import dataclasses
 import json
 import signal
 import sys
-from typing import Any, Sequence
+import warnings
+from typing import Any, NoReturn, Sequence
 
 from cases import CaseError, load_case, paper_case_paths
 from cases.catalog import case_path, resolve, verification_case_paths
 from cases.loader import Case, SubCase
 
-from .commands import add_engine_commands
+from .commands import UsageError, add_engine_commands
+from .runner import Interrupted
 
 
 def _case_row(path, kind: str) -> dict:
@@ -119,8 +121,15 @@ def _validate(args: argparse.Namespace) -> int:
     return 1 if failed else 0
 
 
+class OneLineParser(argparse.ArgumentParser):
+    """An ArgumentParser whose usage errors are one line (naming the option and what was expected), exit 2."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"error: {self.prog}: {message} (see {self.prog} --help)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="whirlpair", description=__doc__.splitlines()[0])
+    parser = OneLineParser(prog="whirlpair", description=__doc__.splitlines()[0])
     commands = parser.add_subparsers(dest="command", required=True)
     p = commands.add_parser("cases", help="list every paper case with its sub-cases")
     p.add_argument("--json", action="store_true", help="machine-readable listing")
@@ -140,10 +149,30 @@ def main(argv: Sequence[str] | None = None) -> int:
         signal.signal(signal.SIGPIPE, signal.SIG_DFL)
     args = build_parser().parse_args(argv)
     try:
-        return args.run(args)
-    except (CaseError, FileNotFoundError) as exc:
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", RuntimeWarning)
+            status = args.run(args)
+        numeric = [w for w in caught if issubclass(w.category, RuntimeWarning)]
+        if numeric:  # counted, not dumped: the solvers' own warnings are in runs.csv
+            print(f"note: {len(numeric)} numerical warnings while comparing, first: {numeric[0].message}",
+                  file=sys.stderr)
+        for w in caught:
+            if not issubclass(w.category, RuntimeWarning):
+                warnings.showwarning(w.message, w.category, w.filename, w.lineno)
+        return status
+    except (CaseError, UsageError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
+    except Interrupted as exc:
+        print(f"interrupted: {exc.finished} of {exc.total} runs had finished (they are cached); pending runs "
+              "cancelled, nothing written to the output directory", file=sys.stderr)
+        return 130
+    except KeyboardInterrupt:
+        print("interrupted: nothing written to the output directory", file=sys.stderr)
+        return 130
+    except OSError as exc:  # a disk filling up, a directory removed under the run: one line, not a traceback
+        print(f"error: {exc}", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":

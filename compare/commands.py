@@ -1,8 +1,15 @@
-"""The engine's subcommands of `whirlpair`: run, compare, report and reproduce, with their shared options."""
+"""The engine's subcommands of `whirlpair`: run, compare, report and reproduce, with their shared options.
+
+Exit codes: 0 when everything asked for was computed (and, with --check, every verdict asked for was formed and
+passed); 1 when a run failed or dropped airspeeds, nothing at all was computed, or a check failed or could not
+be formed; 2 for usage errors (bad case, option, output or cache directory), found before any computing;
+130 on Ctrl-C.
+"""
 
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from concurrent.futures import Executor
 from contextlib import contextmanager
@@ -12,22 +19,40 @@ from typing import Iterator
 from cases.catalog import paper_case_paths, resolve
 from cases.loader import SubCase
 
-from .cache import DEFAULT_CACHE_DIR, ResultCache
-from .runner import FAILED, SOLVER_MODULES, Outcome, plan, run
-from .store import outcome_tables, read_run, write_run
+from .cache import CacheDirError, ResultCache, default_cache_dir
+from .outputs import OutputError, Staging
+from .runner import FAILED, HAS_RESULTS, PARTIAL, SKIPPED, SOLVER_MODULES, Outcome, plan, run
+from .store import outcome_tables, read_run, status_counts, write_run
 from .tolerances import Tolerances
 
 SOLVER_CHOICES = {"modal": ["modal"], "fem": ["fem"], "both": ["modal", "fem"]}
 
+DASK_CONNECT_TIMEOUT_S = 10.0
+"""How long --dask-scheduler waits for the scheduler to answer before the run is refused (distributed's own
+default is 30 s); a scheduler on a reachable host answers in well under a second."""
+
+
+class UsageError(Exception):
+    """Bad command-line input (exit status 2): a one-line message naming the option or value and what was
+    expected."""
+
 
 def select(names: list[str], everything: bool) -> list[SubCase]:
-    """Sub-cases named on the command line (CASE or CASE[param=value]), or every paper sub-case; no repeats."""
+    """Sub-cases named on the command line (CASE or CASE[param=value]), or every paper sub-case; no repeats.
+
+    A case's id is its file name, so two different files with one name (a/same.toml and b/same.toml, or a user
+    file named like a paper case) would give one id to two models: refused, naming both."""
     names = [p.stem for p in paper_case_paths()] if everything else names
     if not names:
-        raise SystemExit("error: name at least one case (e.g. fig03_single_load_path), or give --all")
+        raise UsageError("name at least one case (e.g. fig03_single_load_path), or give --all")
     chosen: dict[str, SubCase] = {}
+    files: dict[str, Path] = {}
     for name in names:
         for sub in resolve(name):
+            first = files.setdefault(sub.case_id, sub.path)
+            if first != sub.path:
+                raise UsageError(f"{first} and {sub.path} both have the case id '{sub.case_id}' (a case's id is its "
+                                 "file name); rename one of them")
             chosen.setdefault(sub.id, sub)
     return list(chosen.values())
 
@@ -41,20 +66,65 @@ def _executor(args: argparse.Namespace) -> Iterator[Executor | None]:
     try:
         from distributed import Client
     except ImportError:
-        raise SystemExit("error: --dask-scheduler needs the dask extra: pip install 'whirlpair[dask]'") from None
-    with Client(args.dask_scheduler) as client:
+        raise UsageError("--dask-scheduler needs the dask extra: pip install 'whirlpair[dask]'") from None
+    try:
+        client = Client(args.dask_scheduler, timeout=DASK_CONNECT_TIMEOUT_S)
+    except (OSError, TimeoutError, ValueError, TypeError) as exc:
+        raise UsageError(f"--dask-scheduler {args.dask_scheduler}: no scheduler answered within "
+                         f"{DASK_CONNECT_TIMEOUT_S:g} s ({type(exc).__name__}); expected the address of a running "
+                         "Dask scheduler, e.g. tcp://127.0.0.1:8786") from None
+    with client:
         yield client.get_executor()
 
 
-def _run(args: argparse.Namespace, subcases: list[SubCase], solvers: list[str]) -> list[Outcome]:
+def _cache(args: argparse.Namespace) -> ResultCache:
     cache = ResultCache(None if args.no_cache else args.cache_dir)
+    try:
+        cache.check()
+    except CacheDirError as exc:
+        raise UsageError(f"--cache-dir {exc}") from None
+    return cache
+
+
+def _staging(args: argparse.Namespace, command: str, out: Path, replaces_itself: bool = False) -> Staging:
+    try:
+        return Staging(out, force=getattr(args, "force", False), command=command, replaces_itself=replaces_itself)
+    except OutputError as exc:
+        raise UsageError(str(exc)) from None
+
+
+def _run(args: argparse.Namespace, subcases: list[SubCase], solvers: list[str], staging: Staging) -> list[Outcome]:
+    cache = _cache(args)
     with _executor(args) as executor:
         outcomes = run(plan(subcases, solvers, SOLVER_MODULES), executor=executor, workers=args.workers, cache=cache)
-    write_run(args.out, outcome_tables(outcomes, {s.id: s for s in subcases}))
+    tables = outcome_tables(outcomes, {s.id: s for s in subcases})
+    write_run(staging.path, tables)
     for o in outcomes:
         state = o.status + (" (cached)" if o.cached else "") + (f": {o.reason}" if o.reason else "")
         print(f"{o.subcase_id:<60} {o.solver:<6} {state}")
+    print(f"runs: {status_counts(tables.runs)}")
     return outcomes
+
+
+def _computation_status(outcomes: list[Outcome]) -> int:
+    """1 (with a line on stderr) when a run failed or dropped airspeeds, or when nothing at all was computed."""
+    broken = [o for o in outcomes if o.status in (FAILED, PARTIAL)]
+    if broken:
+        print(f"error: {len(broken)} solver runs failed or dropped airspeeds (see runs.csv and dropped.csv)",
+              file=sys.stderr)
+        return 1
+    if not any(o.status in HAS_RESULTS for o in outcomes):
+        skipped = sum(o.status == SKIPPED for o in outcomes)
+        print(f"error: nothing was computed: all {skipped} solver runs were skipped (see runs.csv)", file=sys.stderr)
+        return 1
+    return 0
+
+
+def _publish(staging: Staging, subcase_ids: list[str]) -> None:
+    try:
+        staging.publish(subcase_ids)
+    except OutputError as exc:
+        raise UsageError(str(exc)) from None
 
 
 def _tolerances(args: argparse.Namespace) -> Tolerances:
@@ -63,56 +133,124 @@ def _tolerances(args: argparse.Namespace) -> Tolerances:
                       paper_band_kt=args.paper_band_kt, paper_band_approximate_kt=args.paper_band_approximate_kt)
 
 
-def _report(args: argparse.Namespace, out_dir: Path) -> int:
+def _report(args: argparse.Namespace, tables, staging: Staging) -> int:
+    """Compare the run's tables, write every table and report.html into the staging directory; the exit status."""
     from .report import summary_view, write_report  # matplotlib and scipy.optimize: only when reporting
     from .study import compare_run, write_outputs
 
-    comparison = compare_run(read_run(out_dir), _tolerances(args))
-    write_outputs(comparison, out_dir)
-    path = write_report(comparison, out_dir)
+    comparison = compare_run(tables, _tolerances(args))
+    write_outputs(comparison, staging.path)
+    write_report(comparison, staging.path)
     view = summary_view(comparison.summary)
     if not view.empty:
         print(view.to_string(index=False, max_colwidth=40))
-    print(f"report: {path}")
+    print(f"report: {staging.out / 'report.html'}")
     status = 0
-    crashed = comparison.runs[comparison.runs["status"] == FAILED]
-    if not crashed.empty:
-        print(f"error: {len(crashed)} solver runs failed (see runs.csv)", file=sys.stderr)
+    broken = comparison.runs[comparison.runs["status"].isin([FAILED, PARTIAL])]
+    if not broken.empty:
+        print(f"error: {len(broken)} solver runs failed or dropped airspeeds (see runs.csv and dropped.csv)",
+              file=sys.stderr)
+        status = 1
+    elif not comparison.runs["status"].isin(HAS_RESULTS).any():
+        print("error: nothing was computed: every solver run was skipped (see runs.csv)", file=sys.stderr)
         status = 1
     if args.check:
+        scope = {"all": "parity or paper", "parity": "parity", "paper": "paper"}[args.check]
         failing = comparison.failed_verdicts(args.check)
+        missing = comparison.missing_verdicts(args.check)
         if not failing.empty:
             print(f"check: {len(failing)} sub-cases fail their {args.check} verdicts: "
                   + ", ".join(failing["subcase_id"]), file=sys.stderr)
             status = 1
+        if comparison.formed_verdicts(args.check) == 0:
+            print(f"check: no {scope} verdict could be formed (nothing was compared); that is not a pass",
+                  file=sys.stderr)
+            status = 1
+        elif not missing.empty:
+            print(f"check: {len(missing)} sub-cases have no {scope} verdict (a solver has no results there): "
+                  + ", ".join(missing["subcase_id"]), file=sys.stderr)
+            status = 1
     return status
 
 
+def _compare(args: argparse.Namespace, subcases: list[SubCase], command: str) -> int:
+    staging = _staging(args, command, args.out)
+    try:
+        outcomes = _run(args, subcases, SOLVER_CHOICES["both"], staging)
+        status = _report(args, read_run(staging.path), staging)
+        _publish(staging, [s.id for s in subcases])
+        return max(status, _computation_status(outcomes))
+    finally:
+        staging.discard()
+
+
 def _cmd_run(args: argparse.Namespace) -> int:
-    outcomes = _run(args, select(args.cases, args.all), SOLVER_CHOICES[args.solver])
-    return 1 if any(o.status == FAILED for o in outcomes) else 0
+    subcases = select(args.cases, args.all)
+    staging = _staging(args, "run", args.out)
+    try:
+        outcomes = _run(args, subcases, SOLVER_CHOICES[args.solver], staging)
+        _publish(staging, [s.id for s in subcases])
+        return _computation_status(outcomes)
+    finally:
+        staging.discard()
 
 
 def _cmd_compare(args: argparse.Namespace) -> int:
-    _run(args, select(args.cases, args.all), SOLVER_CHOICES["both"])
-    return _report(args, args.out)
+    return _compare(args, select(args.cases, args.all), "compare")
 
 
 def _cmd_reproduce(args: argparse.Namespace) -> int:
-    _run(args, select([], True), SOLVER_CHOICES["both"])
-    return _report(args, args.out)
+    return _compare(args, select([], True), "reproduce")
 
 
 def _cmd_report(args: argparse.Namespace) -> int:
-    return _report(args, args.dir)
+    try:
+        tables = read_run(args.dir)
+    except FileNotFoundError as exc:
+        raise UsageError(str(exc)) from None
+    staging = _staging(args, "report", args.dir, replaces_itself=True)
+    try:
+        write_run(staging.path, tables)
+        status = _report(args, tables, staging)
+        _publish(staging, list(dict.fromkeys(tables.runs["subcase_id"])))
+        return status
+    finally:
+        staging.discard()
+
+
+def positive_int(text: str) -> int:
+    """argparse type of --workers: a whole number >= 1 (0 and negatives are refused, not read as 'all CPUs')."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a positive whole number, found {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected a positive whole number, found {text!r} "
+                                         "(leave the option out for one worker per CPU)")
+    return value
+
+
+def tolerance(text: str) -> float:
+    """argparse type of the verdict tolerances: a finite number >= 0."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, found {text!r}") from None
+    if not math.isfinite(value) or value < 0:
+        raise argparse.ArgumentTypeError(f"expected a finite number >= 0, found {text!r}")
+    return value
 
 
 def _execution_options(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--out", type=Path, required=True, help="output directory for the tables and report.html")
-    p.add_argument("--workers", type=int, default=None, help="worker processes (default: one per CPU; 1 runs inline)")
+    p.add_argument("--out", type=Path, required=True, help="output directory for the tables and report.html (new, "
+                   "empty, or an earlier whirlpair output with --force)")
+    p.add_argument("--force", action="store_true", help="replace an --out directory that holds another run's output")
+    p.add_argument("--workers", type=positive_int, default=None,
+                   help="worker processes (default: one per CPU; 1 runs inline)")
     p.add_argument("--no-cache", action="store_true", help="recompute everything and store nothing")
-    p.add_argument("--cache-dir", type=Path, default=DEFAULT_CACHE_DIR,
-                   help=f"result cache directory (default: {DEFAULT_CACHE_DIR} in the working directory)")
+    p.add_argument("--cache-dir", type=Path, default=default_cache_dir(),
+                   help="result cache directory (default: $WHIRLPAIR_CACHE_DIR, else $XDG_CACHE_HOME/whirlpair, else "
+                        f"~/.cache/whirlpair; here {default_cache_dir()})")
     p.add_argument("--dask-scheduler", metavar="ADDRESS", default=None,
                    help="run the tasks on a Dask cluster (e.g. tcp://127.0.0.1:8786) instead of local processes")
 
@@ -122,17 +260,17 @@ def _verdict_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--check", nargs="?", const="all", choices=("all", "parity", "paper"), default=None,
                    help="exit non-zero when a verdict fails (scope 'all' when bare: parity and paper); "
                         "give it after the case names, or as --check=parity")
-    p.add_argument("--frequency-tol-percent", type=float, default=100 * defaults.frequency_fraction,
+    p.add_argument("--frequency-tol-percent", type=tolerance, default=100 * defaults.frequency_fraction,
                    help="frequency tolerance, %% of the mean of the two (default %(default)g)")
-    p.add_argument("--frequency-tol-hz", type=float, default=defaults.frequency_hz,
+    p.add_argument("--frequency-tol-hz", type=tolerance, default=defaults.frequency_hz,
                    help="frequency tolerance floor in Hz (default %(default)g)")
-    p.add_argument("--damping-tol-percent", type=float, default=100 * defaults.damping_ratio,
+    p.add_argument("--damping-tol-percent", type=tolerance, default=100 * defaults.damping_ratio,
                    help="damping tolerance in %% of critical (default %(default)g)")
-    p.add_argument("--flutter-tol-kt", type=float, default=defaults.flutter_speed_kt,
+    p.add_argument("--flutter-tol-kt", type=tolerance, default=defaults.flutter_speed_kt,
                    help="flutter-speed tolerance in kt (default %(default)g)")
-    p.add_argument("--paper-band-kt", type=float, default=defaults.paper_band_kt,
+    p.add_argument("--paper-band-kt", type=tolerance, default=defaults.paper_band_kt,
                    help="paper band for a stated speed in kt (default %(default)g)")
-    p.add_argument("--paper-band-approximate-kt", type=float, default=defaults.paper_band_approximate_kt,
+    p.add_argument("--paper-band-approximate-kt", type=tolerance, default=defaults.paper_band_approximate_kt,
                    help="paper band for an 'about' speed in kt (default %(default)g)")
 
 

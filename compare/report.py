@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import html
-import json
 from datetime import datetime, timezone
 from pathlib import Path
 
@@ -14,6 +13,7 @@ from cases.results import VERSION
 
 from .paper import describe
 from .plots import fan_plot, fan_rows, followed_mode_plots, is_fan, mode_plots, trim_plot
+from .store import status_counts
 from .study import Comparison
 from .tolerances import FAIL, NOT_APPLICABLE, PASS
 
@@ -42,7 +42,10 @@ def _number(value, digits: int = 1) -> str:
 
 
 def _speed(status: str, speed_kt: float, run: str) -> str:
-    """A flutter result as a person reads it: '118.3 kt', 'stable throughout', 'skipped: ...'."""
+    """A flutter result as a person reads it: '118.3 kt', 'stable throughout', 'skipped: ...'; a partial run's
+    result carries a mark (its dropped airspeeds are listed in the case's section and dropped.csv)."""
+    if run.startswith("partial"):
+        return _speed(status, speed_kt, "ok") + " (partial: airspeeds dropped)"
     if run != "ok":
         return run
     if status == "crossing":
@@ -79,7 +82,7 @@ def summary_view(summary: pd.DataFrame) -> pd.DataFrame:
         view[f"{solver}_flutter"] = [_speed(s, v, r) for s, v, r in
                                      zip(view[f"{solver}_status"], view[f"{solver}_flutter_speed_kt"], view[f"{solver}_run"])]
         view[f"{solver}_lowest"] = [
-            "" if r != "ok" else (f"{m}: {_speed(s, v, r)}" if m else _speed(s, v, r))
+            "" if not (r == "ok" or r.startswith("partial")) else (f"{m}: {_speed(s, v, r)}" if m else _speed(s, v, r))
             for m, s, v, r in zip(view[f"{solver}_lowest_mode"], view[f"{solver}_lowest_status"],
                                   view[f"{solver}_lowest_kt"], view[f"{solver}_run"])]
     view["flutter_difference_kt"] = view["flutter_difference_kt"].map(lambda v: _number(v, 1))
@@ -124,6 +127,10 @@ def _case_section(comparison: Comparison, case_id: str) -> str:
     members = [(a.subcase.id, a.subcase.member or a.subcase.id) for a in have_results]
     if members and not comparison.trim.empty:
         parts.append(f"<img alt='trim' src='{trim_plot(comparison.trim, members)}'>")
+    dropped = comparison.dropped[comparison.dropped["case_id"] == case.id]
+    if not dropped.empty:
+        parts.append(f"<p class='note'>{len(dropped)} airspeeds asked for have no roots (all in dropped.csv):</p>")
+        parts.append(_table(dropped[["subcase_id", "solver", "speed_kt", "run_status", "reason"]]))
     runs = comparison.runs[comparison.runs["case_id"] == case.id]
     provenance = runs[["subcase_id", "solver", "status", "reason", "cached", "run_time_s", "wall_time_s",
                        "model_hash", "solver_hash", "solver_version", "settings"]]
@@ -148,13 +155,13 @@ def write_report(comparison: Comparison, out_dir: Path) -> Path:
     """report.html in out_dir; returns its path."""
     out = Path(out_dir) / "report.html"
     tol = comparison.tolerances
-    counts = comparison.runs["status"].value_counts().to_dict() if not comparison.runs.empty else {}
+    counts = status_counts(comparison.runs)
     index = " · ".join(f"<a href='#{html.escape(c)}'>{html.escape(comparison.cases[c].info.figure or c)}</a>"
                        for c in comparison.cases)
     body = [
         "<h1>whirlpair: solver_modal vs solver_fem</h1>",
         f"<p class='note'>whirlpair {html.escape(VERSION)}, made {datetime.now(timezone.utc):%Y-%m-%d %H:%M UTC}. "
-        f"Tasks: {html.escape(json.dumps(counts))}. Tolerances: frequency max({100 * tol.frequency_fraction:g} %, "
+        f"Runs: {html.escape(counts)}. Tolerances: frequency max({100 * tol.frequency_fraction:g} %, "
         f"{tol.frequency_hz:g} Hz), damping {100 * tol.damping_ratio:g} % critical, flutter speed "
         f"{tol.flutter_speed_kt:g} kt; paper band {tol.paper_band_kt:g} kt ({tol.paper_band_approximate_kt:g} kt "
         "for the paper's 'about' values). Modal solver solid lines, FE solver dashed. Flutter speed: the lowest "

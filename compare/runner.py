@@ -2,8 +2,12 @@
 
 One task per (sub-case, solver). A solver's refusal (cases.UnsupportedFeature)
 and a sub-case waiting for airfoil data are recorded as skipped with the
-reason; any other exception is recorded as failed with its message. Nothing a
-solver does ends the run. Cache look-ups happen here, in the submitting
+reason; any other exception is recorded as failed with its message. A result
+is ok only when every airspeed asked for has roots; partial when some have
+none (the reason names each dropped speed with its trim or stability status),
+failed when none has. Nothing a solver does ends the run; Ctrl-C does:
+pending tasks are cancelled, running ones abandoned (worker processes
+terminated, not awaited), and ``Interrupted`` is raised. Cache look-ups happen here, in the submitting
 process, so only misses travel to the workers; a Dask cluster is used through
 ``distributed.Client.get_executor()``, which is a standard Executor.
 """
@@ -15,8 +19,10 @@ import importlib
 import multiprocessing
 import os
 import sys
+import signal
 import time
 import traceback
+import warnings
 from concurrent.futures import Executor, Future, ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 from typing import Iterable, Mapping, Sequence
@@ -33,7 +39,18 @@ from .cache import ResultCache, cache_key
 SOLVER_MODULES = {"modal": "solver_modal", "fem": "solver_fem"}
 """Solver name (its numerics section in a case) -> the module whose analyze(subcase) -> Result runs it."""
 
-OK, SKIPPED, FAILED = "ok", "skipped", "failed"
+OK, PARTIAL, FAILED, SKIPPED = "ok", "partial", "failed", "skipped"
+STATUSES = (OK, PARTIAL, FAILED, SKIPPED)
+HAS_RESULTS = (OK, PARTIAL)
+"""Statuses whose eigen rows enter the comparison."""
+
+
+class Interrupted(KeyboardInterrupt):
+    """Ctrl-C during a run: how many tasks had finished (and were cached) when it came."""
+
+    def __init__(self, finished: int, total: int):
+        super().__init__(f"{finished} of {total} runs finished")
+        self.finished, self.total = finished, total
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -56,11 +73,52 @@ class Outcome:
     result: Result | None = None
     cached: bool = False
     wall_time_s: float = 0.0
+    warnings: str = ""
+    """Numerical warnings the solver raised (counted and recorded here instead of printed to the terminal)."""
 
 
 def plan(subcases: Iterable[SubCase], solvers: Sequence[str],
          modules: Mapping[str, str] = SOLVER_MODULES) -> list[Task]:
     return [Task(subcase=s, solver=solver, module=modules[solver]) for s in subcases for solver in solvers]
+
+
+def _warning_summary(caught: list[warnings.WarningMessage]) -> str:
+    if not caught:
+        return ""
+    first = caught[0]
+    return f"{len(caught)} {first.category.__name__}s, first: {first.message} ({os.path.basename(first.filename)}" \
+           f":{first.lineno})"
+
+
+def classify(result: Result, subcase: SubCase) -> tuple[str, str]:
+    """(status, reason) of a solver's result: ok when every airspeed asked for has roots, partial when some do,
+    failed when none does; the reason names each dropped speed with its trim (or stability) status."""
+    eigen, trim = result.eigen, result.trim
+    computed = set(eigen["speed_kt"].astype(float)) if not eigen.empty and "speed_kt" in eigen else set()
+    asked = [float(v) for v in subcase.model.operating.speeds_kt]
+    dropped = [v for v in asked if v not in computed]
+    if not dropped:
+        return OK, ""
+    notes = []
+    for v in dropped:
+        rows = trim[trim["speed_kt"].astype(float) == v] if not trim.empty and "speed_kt" in trim else trim
+        notes.append(f"{v:g} kt ({dropped_reason(rows.iloc[0] if not rows.empty else None)})")
+    status = FAILED if len(dropped) == len(asked) else PARTIAL
+    lead = "no airspeed has roots" if status == FAILED else f"{len(dropped)} of {len(asked)} airspeeds have no roots"
+    return status, f"{lead}: " + "; ".join(notes)
+
+
+def dropped_reason(trim_row) -> str:
+    """Why an airspeed has no roots, from its trim row (None: the solver wrote no row for it)."""
+    if trim_row is None:
+        return "no trim row"
+    status = str(trim_row.get("status", ""))
+    if status != "converged":
+        return f"trim {status}" if status else "trim status missing"
+    stability = trim_row.get("stability_status")
+    if isinstance(stability, str) and stability not in ("computed", ""):
+        return f"stability {stability}"
+    return "trim converged but no roots"
 
 
 def execute(task: Task) -> Outcome:
@@ -70,37 +128,70 @@ def execute(task: Task) -> Outcome:
     only contends with the other workers (measured 3x slower for solver_modal on two busy cores)."""
     start = time.perf_counter()
     base = dict(subcase_id=task.subcase.id, solver=task.solver)
-    try:
-        analyze = importlib.import_module(task.module).analyze
-        with threadpool_limits(limits=1):
-            result = analyze(task.subcase)
-    except UnsupportedFeature as exc:
-        return Outcome(**base, status=SKIPPED, reason=str(exc), wall_time_s=time.perf_counter() - start)
-    except Exception as exc:  # a solver bug must not end a sweep: record it and go on
-        where = traceback.extract_tb(exc.__traceback__)[-1]
-        reason = f"{type(exc).__name__}: {exc} ({os.path.basename(where.filename)}:{where.lineno})"
-        return Outcome(**base, status=FAILED, reason=reason, wall_time_s=time.perf_counter() - start)
-    return Outcome(**base, status=OK, result=result, wall_time_s=time.perf_counter() - start)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", RuntimeWarning)
+        try:
+            analyze = importlib.import_module(task.module).analyze
+            with threadpool_limits(limits=1):
+                result = analyze(task.subcase)
+        except UnsupportedFeature as exc:
+            return Outcome(**base, status=SKIPPED, reason=str(exc), wall_time_s=time.perf_counter() - start,
+                           warnings=_warning_summary(caught))
+        except Exception as exc:  # a solver bug must not end a sweep: record it and go on
+            where = traceback.extract_tb(exc.__traceback__)[-1]
+            reason = f"{type(exc).__name__}: {exc} ({os.path.basename(where.filename)}:{where.lineno})"
+            return Outcome(**base, status=FAILED, reason=reason, wall_time_s=time.perf_counter() - start,
+                           warnings=_warning_summary(caught))
+    status, reason = classify(result, task.subcase)
+    return Outcome(**base, status=status, reason=reason, result=result, wall_time_s=time.perf_counter() - start,
+                   warnings=_warning_summary(caught))
 
 
 class InlineExecutor(Executor):
-    """An Executor that runs each call at submit, in this process (one worker, no pickling)."""
+    """An Executor that runs each call at submit, in this process (one worker, no pickling).
+
+    Ctrl-C (KeyboardInterrupt) is not kept in a future: it propagates from submit, so no later task starts."""
 
     def submit(self, fn, /, *args, **kwargs) -> Future:
         future: Future = Future()
         try:
             future.set_result(fn(*args, **kwargs))
-        except BaseException as exc:
+        except Exception as exc:
             future.set_exception(exc)
         return future
 
 
+def _ignore_interrupts() -> None:
+    """Worker initializer: Ctrl-C reaches the whole process group; only the parent acts on it (it terminates the
+    workers), so a worker neither prints a traceback nor goes on to the next queued task."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 def default_executor(workers: int | None) -> Executor:
     """Inline for one worker, else a process pool (spawned, so workers start clean on every platform)."""
+    if workers is not None and workers < 1:
+        raise ValueError(f"workers must be a positive number, found {workers}")
     workers = workers or os.cpu_count() or 1
     if workers == 1:
         return InlineExecutor()
-    return ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"))
+    return ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"),
+                               initializer=_ignore_interrupts)
+
+
+def abandon(pool: Executor, futures) -> None:
+    """Cancel what has not started and stop what has, without waiting for it (Ctrl-C)."""
+    for future in futures:
+        future.cancel()
+    if isinstance(pool, ProcessPoolExecutor):
+        processes = list((getattr(pool, "_processes", None) or {}).values())  # no public handle before 3.14
+        for process in processes:
+            if process.is_alive():
+                process.terminate()
+        pool.shutdown(wait=False, cancel_futures=True)
+        for process in processes:
+            process.join(timeout=2.0)
+    else:
+        pool.shutdown(wait=False)
 
 
 def for_subcase(outcome: Outcome, subcase: SubCase) -> Outcome:
@@ -121,7 +212,8 @@ def run(tasks: Sequence[Task], executor: Executor | None = None, workers: int | 
     """Outcomes of ``tasks``, in task order. An executor passed in is used and left open; one made here is shut down.
 
     Tasks with the same cache key run once. ``progress=None`` shows the bar only on a terminal and only when
-    more than one task has to run.
+    more than one task has to run. Ctrl-C raises ``Interrupted`` once pending work is cancelled and running work
+    abandoned; what finished before it is in the cache.
     """
     outcomes: list[Outcome | None] = [None] * len(tasks)
     pending: dict[str, list[int]] = {}  # cache key -> the tasks it answers
@@ -141,8 +233,14 @@ def run(tasks: Sequence[Task], executor: Executor | None = None, workers: int | 
         own = executor is None
         pool = default_executor(workers) if own else executor
         disable = (None if len(pending) > 1 else True) if progress is None else not progress
+        futures: dict[Future, str] = {}
+        finished = 0
         try:
-            futures = {pool.submit(execute, tasks[indices[0]]): key for key, indices in pending.items()}
+            for key, indices in pending.items():
+                futures[pool.submit(execute, tasks[indices[0]])] = key
+                if isinstance(pool, InlineExecutor):
+                    finished += 1
+            finished = 0
             with tqdm(total=len(futures), desc="whirlpair", unit="run", file=sys.stderr, disable=disable) as bar:
                 for future in as_completed(futures):
                     key = futures[future]
@@ -156,8 +254,17 @@ def run(tasks: Sequence[Task], executor: Executor | None = None, workers: int | 
                         cache.put(key, outcome)
                     for i in pending[key]:
                         outcomes[i] = for_subcase(outcome, tasks[i].subcase)
+                    finished += 1
                     bar.set_postfix_str(f"{outcome.subcase_id} {outcome.solver}", refresh=False)
                     bar.update()
+        except KeyboardInterrupt:
+            if own:
+                abandon(pool, futures)
+                own = False
+            else:
+                for future in futures:
+                    future.cancel()
+            raise Interrupted(finished + (len(tasks) - sum(map(len, pending.values()))), len(tasks)) from None
         finally:
             if own:
                 pool.shutdown()

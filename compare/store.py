@@ -17,7 +17,7 @@ from cases.hashing import model_hash, solver_hash
 from cases.loader import SubCase
 from cases.results import VERSION, write_table
 
-from .runner import OK, Outcome
+from .runner import HAS_RESULTS, Outcome
 
 RUN_TABLES = ("runs", "eigen", "trim")
 
@@ -44,9 +44,11 @@ def outcome_tables(outcomes: Sequence[Outcome], subcases: dict[str, SubCase]) ->
             "solver_hash": solver_hash(sub, o.solver),
             "solver_version": result.version if result else VERSION,
             "settings": json.dumps(dict(result.settings) if result else {}, default=str),
+            "warnings": o.warnings,
         })
-        if o.status == OK:
+        if result is not None and o.status in HAS_RESULTS:
             eigen.append(result.eigen)
+        if result is not None:  # a failed result's trim rows say why each airspeed failed
             trim.append(result.trim)
     return RunTables(runs=pd.DataFrame(runs), eigen=_concat(eigen), trim=_concat(trim))
 
@@ -60,6 +62,14 @@ def provenance(runs: pd.DataFrame) -> dict:
     """What the Parquet metadata of every table records: each sub-case's model hash and each task's solver hash."""
     return {"model_hash": dict(zip(runs["subcase_id"], runs["model_hash"])),
             "solver_hash": {f"{s}:{sol}": h for s, sol, h in zip(runs["subcase_id"], runs["solver"], runs["solver_hash"])}}
+
+
+def status_counts(runs: pd.DataFrame) -> str:
+    """'3 ok, 1 partial, 0 failed, 2 skipped': the run summary line."""
+    from .runner import STATUSES
+
+    counts = runs["status"].value_counts().to_dict() if not runs.empty else {}
+    return ", ".join(f"{counts.get(s, 0)} {s}" for s in STATUSES)
 
 
 def write_run(out_dir: Path, tables: RunTables) -> None:

@@ -14,11 +14,11 @@ from cases.results import write_table
 from .analysis import SOLVERS, SubcaseAnalysis, analyze_subcase, difference_rows, labelled_eigen, subcase_ids
 from .flutter import NO_DATA, FlutterResult
 from .paper import PaperComparison, compare_to_paper, reference_for
-from .runner import OK
+from .runner import HAS_RESULTS, dropped_reason
 from .store import RunTables, provenance
 from .tolerances import FAIL, NOT_APPLICABLE, PASS, Tolerances
 
-OUTPUT_TABLES = ("eigen", "trim", "flutter", "differences", "summary")
+OUTPUT_TABLES = ("eigen", "trim", "flutter", "differences", "summary", "dropped")
 NOT_FOUND = "not_found"
 """Status of the followed mode in a solver that has results but no mode of that label."""
 
@@ -36,6 +36,27 @@ class Comparison:
     flutter: pd.DataFrame
     differences: pd.DataFrame
     summary: pd.DataFrame
+    dropped: pd.DataFrame
+    """One row per (sub-case, solver, airspeed) asked for that has no roots: the run status and the reason."""
+
+    def missing_verdicts(self, scope: str = "all") -> pd.DataFrame:
+        """Summary rows where a verdict of the scope could not be formed: no parity verdict (a solver has no
+        results), or a paper value that no solver's results could be held against."""
+        if self.summary.empty:
+            return self.summary
+        no_parity = self.summary["parity_verdict"] == NOT_APPLICABLE
+        no_paper = (self.summary["paper_value"] != "") & (self.summary["paper_verdict_modal"] == NOT_APPLICABLE) \
+            & (self.summary["paper_verdict_fem"] == NOT_APPLICABLE)
+        chosen = {"parity": no_parity, "paper": no_paper, "all": no_parity | no_paper}[scope]
+        return self.summary[chosen]
+
+    def formed_verdicts(self, scope: str = "all") -> int:
+        """How many verdicts of the scope were formed (pass or fail)."""
+        if self.summary.empty:
+            return 0
+        columns = {"parity": ["parity_verdict"], "paper": ["paper_verdict_modal", "paper_verdict_fem"]}
+        chosen = columns["parity"] + columns["paper"] if scope == "all" else columns[scope]
+        return int(self.summary[chosen].isin([PASS, FAIL]).to_numpy().sum())
 
     def failed_verdicts(self, scope: str = "all") -> pd.DataFrame:
         """Summary rows with a failing verdict: scope 'parity', 'paper' or 'all'."""
@@ -54,7 +75,7 @@ def compare_run(tables: RunTables, tolerances: Tolerances = Tolerances()) -> Com
     analyses: dict[str, SubcaseAnalysis] = {}
     eigen_parts = []
     for subcase_id in dict.fromkeys(runs["subcase_id"]):
-        ok = runs[(runs["subcase_id"] == subcase_id) & (runs["status"] == OK)]["solver"].tolist()
+        ok = runs[(runs["subcase_id"] == subcase_id) & runs["status"].isin(HAS_RESULTS)]["solver"].tolist()
         eigen = {s: tables.eigen[(tables.eigen["subcase_id"] == subcase_id) & (tables.eigen["solver"] == s)]
                  for s in ok} if not tables.eigen.empty else {}
         analyses[subcase_id] = analyze_subcase(subcases[subcase_id], eigen)
@@ -76,7 +97,36 @@ def compare_run(tables: RunTables, tolerances: Tolerances = Tolerances()) -> Com
         cases=cases, analyses=analyses, runs=runs, tolerances=tolerances,
         eigen=pd.concat(eigen_parts, ignore_index=True, sort=False) if eigen_parts else pd.DataFrame(),
         trim=tables.trim, flutter=pd.DataFrame(flutter_rows), differences=pd.DataFrame(difference),
-        summary=pd.DataFrame(summary))
+        summary=pd.DataFrame(summary), dropped=dropped_speeds(runs, tables, subcases))
+
+
+DROPPED_COLUMNS = ("subcase_id", "case_id", "solver", "speed_kt", "run_status", "reason")
+
+
+def dropped_speeds(runs: pd.DataFrame, tables: RunTables, subcases: dict) -> pd.DataFrame:
+    """Every airspeed a solver was asked for and has no roots at, with its run status and why (issue 16: a
+    dropped speed is a row, never silence). Skipped tasks were not asked to compute anything and have none."""
+    rows = []
+    for run in runs.itertuples():
+        if run.status not in (*HAS_RESULTS, "failed"):
+            continue
+        eigen = tables.eigen
+        have = set()
+        if not eigen.empty:
+            mine = eigen[(eigen["subcase_id"] == run.subcase_id) & (eigen["solver"] == run.solver)]
+            have = set(mine["speed_kt"].astype(float))
+        trim = tables.trim
+        if not trim.empty:
+            trim = trim[(trim["subcase_id"] == run.subcase_id) & (trim["solver"] == run.solver)]
+        for speed in map(float, subcases[run.subcase_id].model.operating.speeds_kt):
+            if speed in have:
+                continue
+            at = trim[trim["speed_kt"].astype(float) == speed] if not trim.empty else trim
+            reason = dropped_reason(at.iloc[0] if not at.empty else None) if not trim.empty or run.status != "failed" \
+                else run.reason
+            rows.append({"subcase_id": run.subcase_id, "case_id": run.case_id, "solver": run.solver,
+                         "speed_kt": speed, "run_status": run.status, "reason": reason})
+    return pd.DataFrame(rows, columns=list(DROPPED_COLUMNS))
 
 
 def followed_result(analysis: SubcaseAnalysis, label: str | None, solver: str) -> FlutterResult | None:
@@ -132,7 +182,7 @@ def _run_state(runs: pd.DataFrame, subcase_id: str, solver: str) -> str:
     if row.empty:
         return "not run"
     status, reason = row.iloc[0]["status"], row.iloc[0]["reason"]
-    return status if status == OK else f"{status}: {reason}"
+    return status if status == "ok" else f"{status}: {reason}"
 
 
 def _summary_row(case: Case, analysis: SubcaseAnalysis, runs: pd.DataFrame, differences: list[dict],
