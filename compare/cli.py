@@ -121,6 +121,11 @@ def _validate(args: argparse.Namespace) -> int:
     return 1 if failed else 0
 
 
+LISTING_COMMANDS = ("cases", "show", "validate")
+"""Commands that only print: a closed pipe ends them silently (SIGPIPE's default). The engine commands keep
+Python's handling, since a worker pool's pipes break by design when Ctrl-C terminates its workers."""
+
+
 class OneLineParser(argparse.ArgumentParser):
     """An ArgumentParser whose usage errors are one line (naming the option and what was expected), exit 2."""
 
@@ -145,9 +150,9 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    if hasattr(signal, "SIGPIPE"):  # `whirlpair cases | head` should end quietly
-        signal.signal(signal.SIGPIPE, signal.SIG_DFL)
     args = build_parser().parse_args(argv)
+    if hasattr(signal, "SIGPIPE") and args.command in LISTING_COMMANDS:  # `whirlpair cases | head` ends quietly
+        signal.signal(signal.SIGPIPE, signal.SIG_DFL)
     try:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always", RuntimeWarning)
