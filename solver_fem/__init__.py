@@ -36,6 +36,11 @@ def _trim_row(held, case: SubCase, speed_kt: float, trim) -> dict:
         "predictor_collective_deg": math.degrees(trim.predictor_collective_rad),
         "linearization_step_check": float("nan"),
     }
+    if case.model.aero.section_model == "c81":
+        row["mach_clamped_panels"] = (_mach_clamped_panels(held, trim.states[0]) if trim.converged
+                                      else float("nan"))
+    if case.model.aero.unsteady_model == "thin_airfoil":
+        row.update(aero_state_roots=0, aero_state_least_damping=float("nan"))
     if case.model.rotor.blade_model == "elastic":
         from solver_fem.blade_measures import steady_elastic_measures
         from solver_fem.couplings import pitch_lag_coupling
@@ -46,6 +51,21 @@ def _trim_row(held, case: SubCase, speed_kt: float, trim) -> dict:
         else:
             row.update({name: float("nan") for name in ELASTIC_TRIM_COLUMNS})
     return row
+
+
+def _mach_clamped_panels(held, state) -> int:
+    """Panels per blade (the most on any blade) whose Mach number at trim lies outside their C81 tables' range."""
+    counts = held.aero.mach_clamped_per_row(held.model, state)
+    return int(counts.reshape(held.blade_count, -1).sum(axis=1).max())
+
+
+def aero_state_summary(roots) -> dict:
+    """Trim columns of the aerodynamic states' own roots: how many (both signs of a frequency counted) and the
+    least damping ratio among them."""
+    roots = np.asarray(roots, dtype=complex)
+    damping = -roots.real / np.maximum(np.abs(roots), 1e-300)
+    return dict(aero_state_roots=int(roots.size),
+                aero_state_least_damping=float(damping.min()) if roots.size else float("nan"))
 
 
 def analyze(case: SubCase) -> Result:
@@ -74,6 +94,8 @@ def analyze(case: SubCase) -> Result:
                 row["status"] = f"failed: stability ({exc})"
             else:
                 row["linearization_step_check"] = result.step_check
+                if result.aero_roots is not None:
+                    row.update(aero_state_summary(result.aero_roots))
                 rows = root_rows(result.eigenvalues, result.shapes, names)
                 for r in rows:
                     r["speed_kt"] = speed

@@ -111,13 +111,13 @@ class FeRotor:
 
     # ----- loads -----------------------------------------------------------------------------------------------
     def _loads_about_shaft(self, state: fe.State, kinematics, rows):
-        points, forces = self.aero.panel_forces(kinematics, rows)
+        points, forces, moments = self.aero.panel_forces(kinematics, rows)
         if not self.aero.flight.enabled:
-            forces = np.zeros_like(forces)
+            forces, moments = np.zeros_like(forces), np.zeros_like(moments)
         axis = state.rotations[self.nodes.shaft][:, 0]
         hub = state.positions[self.nodes.shaft]
         thrust = -np.einsum("bpi,i->b", forces, axis)
-        torque = self.rotation * np.einsum("bpi,i->b", cross(points - hub, forces), axis)
+        torque = self.rotation * np.einsum("bpi,i->b", cross(points - hub, forces) + moments, axis)
         return thrust, torque
 
     def rotor_loads(self, state: fe.State):
@@ -205,12 +205,11 @@ def check_supported(subcase: SubCase) -> None:
     refuse = []
     if m.rotor.blade_model == "elastic" and m.rotor.load_path != "dual":
         refuse.append("elastic blades on the single load path (the elastic rotor is dual, Table 4)")
-    if m.aero.unsteady_model != "quasi_steady":
-        refuse.append(f"aero.unsteady_model = '{m.aero.unsteady_model}' (unsteady aerodynamics)")
-    if m.aero.section_model != "linear":
-        refuse.append(f"aero.section_model = '{m.aero.section_model}' (C81 airfoil tables)")
-    if m.aero.moment_coefficient != 0.0:
-        refuse.append("a nonzero section moment coefficient")
+    if m.aero.section_model == "c81" and subcase.missing_airfoil_tables:
+        refuse.append(f"aero.airfoils: C81 tables not found: {', '.join(subcase.missing_airfoil_tables)}")
+    if m.aero.unsteady_model == "thin_airfoil" and subcase.numerics.fem.floquet:
+        refuse.append("numerics.fem.floquet with aero.unsteady_model = 'thin_airfoil' (the monodromy matrix "
+                      "holds no aerodynamic states)")
     if m.rotor.precone_deg != 0.0:
         refuse.append(f"precone ({m.rotor.precone_deg} deg)")
     if m.rotor.undersling_in != 0.0:
@@ -268,8 +267,9 @@ def _beam_lifting_line(model, rotor_case, line, elastic: ElasticBlades):
         elements.append(element)
         xis.append(xi)
     widths = np.tile(line.widths_in, rotor_case.blade_count)
+    panels = np.tile(np.arange(line.centers_in.size), rotor_case.blade_count)
     return model.add(BeamLiftingLine(elastic.beams, np.concatenate(elements), np.concatenate(xis), widths, line,
-                                     rotor_case.rotation))
+                                     rotor_case.rotation, panels))
 
 
 def build_fe_rotor(subcase: SubCase, *, airframe: str = "case", lock_feathering: bool = False,
@@ -320,7 +320,7 @@ def build_fe_rotor(subcase: SubCase, *, airframe: str = "case", lock_feathering:
     else:
         add_rigid_blade_bearings(model, nodes, rotor, spans, leads, lock_feathering)
     control = None if lock_feathering else add_pitch_links(model, nodes, rotor.pitch_link, spans, leads)
-    line = LiftingLine.from_case(rotor, m.aero)
+    line = LiftingLine.from_case(rotor, m.aero, op)
     aero = (_beam_lifting_line(model, rotor, line, elastic) if elastic_blades
             else _rigid_lifting_line(model, rotor, line, nodes, spans, leads, twist))
     airframe_model = add_airframe(model, nodes.shaft, m.airframe, kind, held)

@@ -106,3 +106,26 @@ def transform_matrices(mass, damping, stiffness, n_fixed, blade_count, dofs_per_
     c = _inverse_times(times(damping, 0) + 2.0 * times(mass, 1), *shape, psi)
     k = _inverse_times(times(stiffness, 0) + times(damping, 1) + times(mass, 2), *shape, psi)
     return m, c, k
+
+
+def transform_state_terms(force, angle, angle_rate, state_matrix, n_fixed, blade_count, dofs_per_blade,
+                          states_per_blade, psi, omega):
+    """Fixed-frame terms of first-order per-blade states x (blade-major, states_per_blade each) coupled to the
+    second-order coordinates z: M z'' + C z' + K z + force x = 0, x' = state_matrix x + angle z + angle_rate z'.
+
+    With z = T(psi) z_m, x = B(psi) x_m (the same multiblade sums on the states, no fixed part):
+    force_m = T^-1 force B, angle_m = B^-1 (angle T + omega angle_rate T_psi), angle_rate_m = B^-1 angle_rate T,
+    state_matrix_m = B^-1 (state_matrix B - omega B_psi)."""
+    structure = (n_fixed, blade_count, dofs_per_blade)
+    states = (0, blade_count, states_per_blade)
+
+    def times(matrix, shape, order):
+        columns = blade_to_multiblade_columns(blade_count, psi, order) * omega**order
+        return _times_transform(np.asarray(matrix), *shape, columns, order == 0)
+
+    force_m = _inverse_times(times(force, states, 0), *structure, psi)
+    angle_m = _inverse_times(times(angle, structure, 0) + times(angle_rate, structure, 1), *states, psi)
+    angle_rate_m = _inverse_times(times(angle_rate, structure, 0), *states, psi)
+    state_m = _inverse_times(times(state_matrix, states, 0) - times(np.eye(state_matrix.shape[0]), states, 1),
+                             *states, psi)
+    return force_m, angle_m, angle_rate_m, state_m

@@ -85,6 +85,7 @@ class Stability:
     station_matrices: list             # (M, C, K) per station, fixed frame
     step_check: float
     floquet_exponents: np.ndarray | None = None
+    aero_roots: np.ndarray | None = None          # the aerodynamic states' own roots (unsteady model), not tabled
 
 
 def _shifted(state: fe.State, dt: float) -> fe.State:
@@ -186,9 +187,9 @@ class StationReference:
 
 
 def reduced_matrices(rotor: FeRotor, state: fe.State, damping_z=None, evaluation=None,
-                     reference: StationReference | None = None):
+                     reference: StationReference | None = None, basis_rate: bool = False):
     """(M_z, C_z, K_z, T, StationReference) over the explicit coordinates at a state of the free model (see the
-    module docstring); T sparse.
+    module docstring); T sparse; with basis_rate, T' (sparse) after them.
 
     Only the airframe and gimbal columns of T depend on time (the blade columns move blade nodes alone,
     relative to a hub and shaft at rest, through constraints that do not involve time), and only through the
@@ -243,6 +244,8 @@ def reduced_matrices(rotor: FeRotor, state: fe.State, damping_z=None, evaluation
         r = slice(rotor.n_airframe, rotor.n_airframe + damping_z.shape[0])
         cz[r, r] += c_r
         kz[r, r] += k_r
+    if basis_rate:
+        return mz, cz, kz, basis, reference, rate
     return mz, cz, kz, basis, reference
 
 
@@ -280,16 +283,20 @@ def named_projection(rotor: FeRotor, state: fe.State, coordinate_names, basis=No
     return np.array(rows)
 
 
-def eigen_roots(mass, damping, stiffness, frequency_limit_hz=None):
-    """(eigenvalues, displacement parts of the eigenvectors) of M x'' + C x' + K x = 0.
+def eigen_roots(mass, damping, stiffness, frequency_limit_hz=None, states=None):
+    """(eigenvalues, displacement parts of the eigenvectors) of M x'' + C x' + K x = 0, or, with states =
+    (F, E_d, E_v, A) (first-order aerodynamic states s), of M x'' + C x' + K x + F s = 0, s' = A s + E_d x +
+    E_v x'.
 
     Without a limit: every root, from the dense first-order form. With one: every root of magnitude up to
     2 pi frequency_limit_hz, by shift-invert Arnoldi about zero on the same first-order operator (its inverse
-    needs only an LU of K: A^-1 [u; w] = [-K^-1 (C u + M w); u]), asking for more roots until one beyond the
-    limit has been found."""
+    needs only an LU of K, or of [K F; E_d A] with states: A^-1 [u; w; c] = [y; u; s] with [K F; E_d A] [y; s] =
+    [-(C u + M w); c - E_v u]), asking for more roots until one beyond the limit has been found."""
     n = mass.shape[0]
-    if frequency_limit_hz is None or 2 * n <= 2 * EIGEN_ROOTS_FIRST_REQUEST:
-        values, vectors = np.linalg.eig(state_space(mass, damping, stiffness))
+    n_s = 0 if states is None else states[3].shape[0]
+    size = 2 * n + n_s
+    if frequency_limit_hz is None or size <= 2 * EIGEN_ROOTS_FIRST_REQUEST:
+        values, vectors = np.linalg.eig(state_space(mass, damping, stiffness, states))
         keep = (np.ones(values.size, dtype=bool) if frequency_limit_hz is None
                 else np.abs(values) <= 2 * math.pi * frequency_limit_hz)
         return values[keep], vectors[:n, keep]
@@ -298,31 +305,65 @@ def eigen_roots(mass, damping, stiffness, frequency_limit_hz=None):
     # limit lost up to 1.5e-4 relative (measured against the dense solution on the Table 4 fan case)
     scale = 1.0 / np.sqrt(np.abs(np.diag(mass)))
     mass, damping, stiffness = (scale[:, None] * a * scale[None, :] for a in (mass, damping, stiffness))
-    lu = la.lu_factor(stiffness)
+    if states is None:
+        lu = la.lu_factor(stiffness)
 
-    def inverse(x):
-        u, w = x[:n], x[n:]
-        return np.concatenate([-la.lu_solve(lu, damping @ u + mass @ w), u])
+        def inverse(x):
+            u, w = x[:n], x[n:]
+            return np.concatenate([-la.lu_solve(lu, damping @ u + mass @ w), u])
+    else:
+        force, angle, angle_rate, own = states
+        force = scale[:, None] * force
+        angle, angle_rate = angle * scale[None, :], angle_rate * scale[None, :]
+        lu = la.lu_factor(np.block([[stiffness, force], [angle, own]]))
 
-    operator = spla.LinearOperator((2 * n, 2 * n), matvec=inverse, dtype=float)
+        def inverse(x):
+            u, w, c = x[:n], x[n:2 * n], x[2 * n:]
+            solved = la.lu_solve(lu, np.concatenate([-(damping @ u + mass @ w), c - angle_rate @ u]))
+            return np.concatenate([solved[:n], u, solved[n:]])
+
+    operator = spla.LinearOperator((size, size), matvec=inverse, dtype=float)
     limit = 2 * math.pi * frequency_limit_hz
-    wanted = EIGEN_ROOTS_FIRST_REQUEST
-    start = np.full(2 * n, 1.0 / math.sqrt(2 * n))          # a fixed start: the same roots on every run
+    wanted = EIGEN_ROOTS_FIRST_REQUEST + n_s
+    start = np.full(size, 1.0 / math.sqrt(size))            # a fixed start: the same roots on every run
     while True:
-        k = min(wanted, 2 * n - 2)
+        k = min(wanted, size - 2)
         inverse_values, vectors = spla.eigs(operator, k=k, which="LM", v0=start)
         values = 1.0 / inverse_values
         keep = np.abs(values) <= limit
-        if not keep.all() or k == 2 * n - 2:
+        if not keep.all() or k == size - 2:
             return values[keep], scale[:, None] * vectors[:n, keep]
         wanted *= 2
 
 
-def state_space(mass, damping, stiffness):
+def state_space(mass, damping, stiffness, states=None):
     minv_k = np.linalg.solve(mass, stiffness)
     minv_c = np.linalg.solve(mass, damping)
     n = mass.shape[0]
-    return np.block([[np.zeros((n, n)), np.eye(n)], [-minv_k, -minv_c]])
+    if states is None:
+        return np.block([[np.zeros((n, n)), np.eye(n)], [-minv_k, -minv_c]])
+    force, angle, angle_rate, own = states
+    n_s = own.shape[0]
+    return np.block([[np.zeros((n, n)), np.eye(n), np.zeros((n, n_s))],
+                     [-minv_k, -minv_c, -np.linalg.solve(mass, force)],
+                     [angle, angle_rate, own]])
+
+
+def aero_state_roots(eigenvalues: np.ndarray, state_matrix: np.ndarray) -> np.ndarray:
+    """Which eigenvalues are the aerodynamic states' own: one-to-one, nearest in the complex plane, to the
+    roots of the states alone (the structure held, A's eigenvalues: -(U/b) b_j on the collective states,
+    -(U/b) b_j +/- i n Omega on the cyclic ones), among those within the computed set's magnitude."""
+    from scipy.optimize import linear_sum_assignment
+
+    own = np.linalg.eigvals(state_matrix)
+    if eigenvalues.size:
+        own = own[np.abs(own) <= np.abs(eigenvalues).max() * (1 + 1e-9)]
+    if own.size > eigenvalues.size:
+        raise ArithmeticError(f"{own.size} aerodynamic-state roots expected among {eigenvalues.size} computed")
+    rows, cols = linear_sum_assignment(np.abs(own[:, None] - eigenvalues[None, :]))
+    out = np.zeros(eigenvalues.size, dtype=bool)
+    out[cols] = True
+    return out
 
 
 def tangent_step_check(rotor: FeRotor, state: fe.State, evaluation, step: float) -> float:
@@ -359,19 +400,26 @@ def analyze_stability(trim_rotor: FeRotor, free_rotor: FeRotor, subcase: SubCase
         set_flight(rotor, subcase, speed_kt, trim.inflow_in_per_s, aero)
         rotor.set_collective(trim.collective_rad)
     damping_z, _ = rotor_damping(trim_rotor, trim.states[0], zeta)
+    unsteady = free_rotor.aero.line.unsteady and aero
+    free_rotor.aero.release_states()          # constraint loads of the trim state with its steady states
     n_fixed = free_rotor.n_airframe + 2
     omega = free_rotor.omega_rad_per_s
     steps = len(trim.states)
     if steps % numerics.stability_azimuths:
         raise ValueError(f"{numerics.stability_azimuths} azimuth stations do not fall on the {steps} trim steps")
-    stations, worst = [], float("nan")
-    first = first_state = first_loads = first_basis = station_reference = None
+    stations, state_stations, worst = [], [], float("nan")
+    first = first_state = first_loads = first_basis = station_reference = coupling = None
     for j, index in enumerate(np.arange(numerics.stability_azimuths) * (steps // numerics.stability_azimuths)):
         held_state = trim.states[index]
         reuse = j > 0 and _only_time_differs(free_rotor, held_state, trim.states[0])
         state, loads = stability_state(trim_rotor, free_rotor, held_state, first_loads if reuse else None)
         if j == 0:
             first_loads = loads
+        if unsteady and not (reuse and coupling is not None):
+            # the states held at their trim values (steady: alpha_34); fe's tangents are then at constant
+            # states, and their coupling is the rest (same at every station that differs only in time)
+            free_rotor.aero.hold_states(free_rotor.model, state)
+            coupling = free_rotor.aero.state_coupling(free_rotor.model, state)
         ev = None if not reuse else first.moved_in_time(free_rotor, state, loads[1])
         if ev is None:
             ev = Tangents.assembled(free_rotor, state)
@@ -379,26 +427,50 @@ def analyze_stability(trim_rotor: FeRotor, free_rotor: FeRotor, subcase: SubCase
             first, first_state = ev, state
             if check:
                 worst = tangent_step_check(free_rotor, state, ev, numerics.linearization_step)
-        mz, cz, kz, basis, reference = reduced_matrices(free_rotor, state, damping_z, ev,
-                                                        station_reference if reuse else None)
+        mz, cz, kz, basis, reference, basis_rate = reduced_matrices(free_rotor, state, damping_z, ev,
+                                                                    station_reference if reuse else None,
+                                                                    basis_rate=True)
         if j == 0:
             first_basis, station_reference = basis, reference
         psi = omega * state.time_s
         stations.append(mbc.transform_matrices(mz, cz, kz, n_fixed, free_rotor.blade_count,
                                                free_rotor.dofs_per_blade, psi, omega))
+        if unsteady:
+            state_stations.append(_state_terms(free_rotor, state, coupling, basis, basis_rate, psi))
+    free_rotor.aero.release_states()
     if check and worst > STEP_CHECK_LIMIT:
         raise ArithmeticError(f"tangent check failed: relative difference {worst:.2e}")
     m_ = np.mean([s[0] for s in stations], axis=0)
     c_ = np.mean([s[1] for s in stations], axis=0)
     k_ = np.mean([s[2] for s in stations], axis=0)
+    states = tuple(np.mean([s[i] for s in state_stations], axis=0) for i in range(4)) if unsteady else None
     limit = ELASTIC_EIGEN_LIMIT_HZ if free_rotor.elastic is not None else None
-    values, vectors = eigen_roots(m_, c_, k_, limit)
+    values, vectors = eigen_roots(m_, c_, k_, limit, states)
+    aero_roots = None
+    if unsteady:
+        own = aero_state_roots(values, states[3])
+        aero_roots, values, vectors = values[own], values[~own], vectors[:, ~own]
     projection = named_projection(free_rotor, first_state, coordinate_names, first_basis)
     shapes = projection @ vectors
-    result = Stability(values, shapes, m_, c_, k_, stations, worst)
+    result = Stability(values, shapes, m_, c_, k_, stations, worst, aero_roots=aero_roots)
     if numerics.floquet if floquet is None else floquet:
         result.floquet_exponents = floquet_exponents(trim_rotor, free_rotor, trim, damping_z)
     return result
+
+
+def _state_terms(rotor: FeRotor, state: fe.State, coupling, basis, basis_rate, psi):
+    """The aerodynamic states' fixed-frame terms at one station: the coupling over all DOFs (lifting_line
+    StateCoupling) reduced with p = T z (p' = T z' + T' z; fe's rate-transport term on the rotations, zero at
+    rest, carried as in reduced_matrices), then the multiblade transform."""
+    w, _ = _rate_transport(rotor.model, state)
+    rate = sp.diags(coupling.rate)
+    force = (basis.T @ coupling.force).toarray()
+    angle = (rate @ ((coupling.angle + coupling.angle_rate @ w) @ basis + coupling.angle_rate @ basis_rate)).toarray()
+    angle_rate = (rate @ (coupling.angle_rate @ basis)).toarray()
+    own = -np.diag(coupling.rate)
+    per_blade = coupling.rate.size // rotor.blade_count
+    return mbc.transform_state_terms(force, angle, angle_rate, own, rotor.n_airframe + 2, rotor.blade_count,
+                                     rotor.dofs_per_blade, per_blade, psi, rotor.omega_rad_per_s)
 
 
 def floquet_exponents(trim_rotor: FeRotor, free_rotor: FeRotor, trim: TrimResult, damping_z) -> np.ndarray:

@@ -34,8 +34,11 @@ class ElementKinematics:
     nodes' frame-to-inertial rotations at time_s; frame_rates (batch,
     n_element_nodes, 6) the node rates relative to their frames, in frame
     coordinates (for elements defined in the frame, such as LinearDamping),
-    and frame_angular_velocities (batch, n_element_nodes, 3) the frames'
-    inertial angular velocities (for exact tangents); both only with rates.
+    frame_rate_derivatives likewise their rate derivatives (for loads that
+    depend on accelerations relative to a frame, such as apparent-mass air
+    loads), and frame_angular_velocities (batch, n_element_nodes, 3) the
+    frames' inertial angular velocities (for exact tangents); all only with
+    rates.
     """
 
     positions: np.ndarray
@@ -51,6 +54,7 @@ class ElementKinematics:
     time_s: float
     frame_rates: np.ndarray = None
     frame_angular_velocities: np.ndarray = None
+    frame_rate_derivatives: np.ndarray = None
 
 
 def _apply(matrix, vector):
@@ -175,6 +179,7 @@ class FrameBlock:
             time_s=self.time_s,
             frame_rates=rates,
             frame_angular_velocities=omega_frame,
+            frame_rate_derivatives=rate_derivatives,
         )
 
     def to_frame(self, element_index, inertial_forces):

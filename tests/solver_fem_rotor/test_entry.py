@@ -13,8 +13,6 @@ from cases.results import TRIM_COLUMNS, coordinate_names
 
 
 @pytest.mark.parametrize("case_id,feature", [
-    ("fig09_unsteady_aero", "unsteady"),
-    ("fig10_xv15_airfoils", "C81"),
     ("fig11_undersling", "undersling"),
     ("fig12_precone", "precone"),
 ])
