@@ -18,8 +18,8 @@ alpha_r + i h it is c + i h c_alpha, the slope the rule asks for, in every cell 
 central difference of the residual straddling a breakpoint symmetrically gives the same mean; nothing in
 solver_fem's tangents uses one.
 
-The tables of all regions are stacked into one set of arrays per coefficient (each region's axes shifted by a
-multiple of AXIS_OFFSET), so one searchsorted serves every panel.
+The tables of all regions are stacked into one set of arrays per coefficient, so one call serves every panel
+(one searchsorted per region present).
 """
 
 from __future__ import annotations
@@ -36,13 +36,9 @@ a breakpoint only to the trim's own tolerance (relative state changes of 1e-6 le
 ~1e-8 of a 1-deg cell), while a point this close to one makes a difference to the slope of at most that
 fraction of the slope change."""
 
-AXIS_OFFSET = 1.0e4
-"""Shift between stacked regions' axes: more than any angle (deg, wrapped to [-180, 180)) or Mach number spans."""
-
-
 @dataclass(frozen=True)
 class _Axis:
-    """One axis of every region, stacked: region r's breakpoints are keys[start[r]:start[r] + size[r]] - r OFFSET."""
+    """One axis of every region, stacked: region r's breakpoints are keys[start[r]:start[r] + size[r]]."""
 
     keys: np.ndarray
     start: np.ndarray
@@ -51,31 +47,35 @@ class _Axis:
     @classmethod
     def stack(cls, axes):
         sizes = np.array([a.size for a in axes])
-        keys = np.concatenate([np.asarray(a, float) + AXIS_OFFSET * r for r, a in enumerate(axes)])
-        return cls(keys=keys, start=np.concatenate([[0], np.cumsum(sizes)[:-1]]), size=sizes)
+        return cls(keys=np.concatenate([np.asarray(a, float) for a in axes]),
+                   start=np.concatenate([[0], np.cumsum(sizes)[:-1]]), size=sizes)
 
     def lookup(self, x, region):
-        """For real x on each region's axis: (global index of the cell's left breakpoint, cell weight t, cell
+        """For real x on each region's axis: (local index of the cell's left breakpoint, cell weight t, cell
         width, on an interior breakpoint (the left end of the cell), clamped below, clamped above). Single-point
         axes have no cells (index of the point, weight 0, width 1)."""
         start, size = self.start[region], self.size[region]
-        lo, hi = self.keys[start] - AXIS_OFFSET * region, self.keys[start + size - 1] - AXIS_OFFSET * region
+        lo, hi = self.keys[start], self.keys[start + size - 1]
         below, above = x < lo, x > hi
         xc = np.clip(x, lo, hi)
-        local = np.searchsorted(self.keys, xc + AXIS_OFFSET * region, side="right") - 1 - start
+        local = np.zeros(x.shape, dtype=int)
+        for r in np.unique(region):                 # one search per region present (a handful)
+            rows = region == r
+            axis = self.keys[self.start[r]:self.start[r] + self.size[r]]
+            local[rows] = np.searchsorted(axis, xc[rows], side="right") - 1
         single = size == 1
         local = np.where(single, 0, np.clip(local, 0, np.maximum(size - 2, 0)))
         left = start + local
         right = np.where(single, left, left + 1)
         width = np.where(single, 1.0, self.keys[right] - self.keys[left])
-        t = np.where(single, 0.0, (xc + AXIS_OFFSET * region - self.keys[left]) / width)
+        t = np.where(single, 0.0, (xc - self.keys[left]) / width)
         # a point within tolerance of a cell's right end belongs to the next cell's left end (if there is one)
         to_next = (1.0 - t <= BREAKPOINT_TOLERANCE) & (local + 2 < size)
         left, right, local = left + to_next, right + to_next, local + to_next
         width = np.where(to_next, self.keys[np.minimum(right, self.keys.size - 1)] - self.keys[left], width)
         t = np.where(to_next, 0.0, t)
         on_interior = (t <= BREAKPOINT_TOLERANCE) & (local > 0) & ~single & ~below & ~above
-        return left - start, t, width, on_interior, below, above
+        return local, t, width, on_interior, below, above
 
 
 @dataclass(frozen=True)
@@ -171,7 +171,7 @@ class TableSections:
         """One coefficient at (possibly complex) angle of attack (rad) and Mach number of panels `panel` (an
         index array broadcasting with them): the table's value at the real parts continued along the
         rule-following slopes (module docstring). Returns (value, Mach clamped)."""
-        alpha_deg = np.degrees(alpha_rad)
+        alpha_deg = alpha_rad * (180.0 / np.pi)          # np.degrees refuses complex input
         alpha_real = np.real(alpha_deg)
         wrapped = _wrap_deg(alpha_real)
         mach_real = np.real(mach)
