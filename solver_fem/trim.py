@@ -270,12 +270,25 @@ def zero_torque_trim(rotor: FeRotor, subcase: SubCase, speed_kt: float, start=No
     if rotor.damping_group is not None:
         rotor.damping_group.damping[:] = 0.0
     initial = None
+    cold_guess = guess
     if warm is not None and warm.converged:
-        guess, initial = warm.collective_rad, warm.states[0]
+        # the warm collective is carried as its offset from the zero-angle-of-attack guess, which follows the
+        # inflow angle: the section angles then start where they were (with airfoil tables a plain copy of the
+        # last collective starts the Newton iteration several degrees off, and near stall it can diverge)
+        warm_guess = math.atan2(airspeed_in_per_s(warm.speed_kt), omega * 0.75 * rotor_case.radius_in) - twist_075
+        guess, initial = guess + (warm.collective_rad - warm_guess), warm.states[0]
         rotor.aero.flight.inflow_in_per_s = warm.inflow_in_per_s if uniform else 0.0
     try:
-        state, theta, inflow, sensitivity, _ = quasi_static_predictor(rotor, subcase, speed_kt, guess,
-                                                                      uniform_inflow=uniform, initial=initial)
+        try:
+            state, theta, inflow, sensitivity, _ = quasi_static_predictor(rotor, subcase, speed_kt, guess,
+                                                                          uniform_inflow=uniform, initial=initial)
+        except (RuntimeError, np.linalg.LinAlgError, ValueError):
+            if initial is None:
+                raise
+            # a warm start that fails costs a cold one, never the trim
+            rotor.aero.flight.inflow_in_per_s = 0.0
+            state, theta, inflow, sensitivity, _ = quasi_static_predictor(rotor, subcase, speed_kt, cold_guess,
+                                                                          uniform_inflow=uniform)
     except (RuntimeError, np.linalg.LinAlgError, ValueError) as exc:
         return TrimResult(f"failed: predictor ({exc})", speed_kt, float("nan"), 0.0, 0, float("nan"), float("nan"),
                           float("nan"), float("nan"), float("nan"))
