@@ -12,16 +12,12 @@ from cases import UnsupportedFeature, resolve
 from cases.results import TRIM_COLUMNS, coordinate_names
 
 
-@pytest.mark.parametrize("case_id,feature", [
-    ("fig09_unsteady_aero", "unsteady"),
-    ("fig10_xv15_airfoils", "C81"),
-    ("fig11_undersling", "undersling"),
-    ("fig12_precone", "precone"),
-])
-def test_out_of_scope_features_are_refused(case_id, feature):
-    for subcase in resolve(case_id)[:1]:
-        with pytest.raises(UnsupportedFeature, match=feature):
-            solver_fem.analyze(subcase)
+def test_floquet_with_unsteady_aerodynamics_is_refused():
+    """The monodromy matrix holds no aerodynamic states: that combination is refused, not run without them."""
+    (subcase,) = resolve("fig09_unsteady_aero")
+    numerics = dataclasses.replace(subcase.numerics, fem=dataclasses.replace(subcase.numerics.fem, floquet=True))
+    with pytest.raises(UnsupportedFeature, match="floquet"):
+        solver_fem.analyze(dataclasses.replace(subcase, numerics=numerics))
 
 
 def test_elastic_blades_on_the_single_load_path_are_refused():
