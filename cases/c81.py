@@ -2,12 +2,12 @@
 
 This module only parses. Interpolating a table in angle of attack and Mach and
 turning coefficients into section loads is solver physics and lives in each
-solver (see DESIGN.md, "cases holds data and its meaning, never physics").
+solver (see docs/design.md, "cases holds data and its meaning, never physics").
 
 Layouts
 -------
 ``layout="fixed"`` is the standard fixed-column C81 layout used by CAMRAD,
-RCAS and other comprehensive codes (shared/reference/verification-data.md):
+RCAS and other comprehensive codes (docs/reference-data.md, C81 layout):
 
 * header line: the airfoil name in columns 1-30, then six 2-column integer
   counts in columns 31-42: NML, NAL (lift: Mach values, angles), NMD, NAD

@@ -1,4 +1,4 @@
-"""Physical constants and unit conversions, defined once for both solvers (DESIGN.md)."""
+"""Physical constants and unit conversions, defined once for both solvers (docs/design.md)."""
 
 GRAVITY_IN_PER_S2 = 386.0886
 """Standard gravity; Table 1 gives weights, and mass = weight / g."""

@@ -4,12 +4,12 @@ Eigen table: one row per (sub-case, solver, airspeed, root) with a non-negative
 imaginary part; the eigenvector projected onto named physical coordinates is
 stored as ``shape_<name>_re`` / ``shape_<name>_im`` columns. Trim table: one row
 per (sub-case, solver, airspeed). Coordinates, units and signs are defined once
-here (DESIGN.md "Results").
+here (docs/design.md "Results").
 
 Indexing shared by both solvers: blade k = 0 .. N-1 sits at azimuth
 psi_k = Omega t + 2 pi k / N, measured from +Z in the direction of rotation
 (``rotor.rotation = +1``: angular velocity along +X, aft). Multiblade
-coordinates follow DESIGN.md with that k: u_0 = (1/N) sum u_k,
+coordinates follow docs/design.md with that k: u_0 = (1/N) sum u_k,
 u_nc = (2/N) sum u_k cos(n psi_k), u_ns = (2/N) sum u_k sin(n psi_k),
 u_d = (1/N) sum u_k (-1)^k.
 """
@@ -66,7 +66,7 @@ BLADE_QUANTITIES = (
                   "relative to the pitch-horn section's (as pitch), nose up, built-in twist excluded", "pitch", "tip",
                   True),
 )
-"""Every per-blade quantity with its unit, meaning, motion family and station (DESIGN.md "Results")."""
+"""Every per-blade quantity with its unit, meaning, motion family and station (docs/design.md "Results")."""
 
 BLADE_QUANTITY = {q.name: q for q in BLADE_QUANTITIES}
 
@@ -199,14 +199,14 @@ ELASTIC_TRIM_COLUMNS = {
                            "swashplate held) deflects statically with its tip lag prescribed, under its linearized "
                            "stiffness at the trim state without aerodynamic terms; positive = lag back, pitch down"),
 }
-"""Trim columns every solver adds for elastic blades (DESIGN.md "Conventions of the elastic stage")."""
+"""Trim columns every solver adds for elastic blades (docs/design.md "Conventions of the elastic stage")."""
 
 
 TABLE_TRIM_COLUMNS = {
     "mach_clamped_panels": ("-", "panels per blade whose Mach number lies outside their C81 table's Mach range at "
                            "trim (the coefficients are clamped there: a warning, not a failure)"),
 }
-"""Trim columns every solver adds when the section model is C81 tables (DESIGN.md "Airfoil tables")."""
+"""Trim columns every solver adds when the section model is C81 tables (docs/design.md "Airfoil tables")."""
 
 
 UNSTEADY_TRIM_COLUMNS = {

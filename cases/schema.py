@@ -3,7 +3,7 @@
 The dataclasses below are both the documentation and the validation of the case
 language. Each field's metadata carries:
 
-- ``unit``: the unit of the value (also in the key name, DESIGN.md);
+- ``unit``: the unit of the value (also in the key name, docs/design.md);
 - ``meaning``: one line for a person;
 - ``source``: where the value comes from (a paper table or page text, or
   "assumption" when it is listed in ``cases/data/paper/ASSUMPTIONS.md``);
@@ -112,11 +112,11 @@ class Operating:
             why='a speed of sound is positive (it divides every Mach number)')
     rotor_speed_rpm: float = spec(742.0, unit="rpm", meaning="rotor rotational speed, constant relative to the shaft",
                                   source="Table 1", gt=0.0,
-            why='the rotor turns (a fan diagram starts from a small positive speed, DESIGN.md); the upper bound, '
+            why='the rotor turns (a fan diagram starts from a small positive speed, docs/design.md); the upper bound, '
                 'hover tip Mach 1, is in CROSS_FIELD_BOUNDS')
     collective_deg: float = spec(0.0, unit="deg", meaning="commanded collective where nothing trims it (vacuum, "
                                  "aero.loads = none); with air loads the zero-torque trim finds it and this is refused",
-                                 source="verification set-up (DESIGN.md: vacuum and fan diagrams)", ge=-89.0, le=89.0,
+                                 source="verification set-up (docs/design.md, vacuum and fan)", ge=-89.0, le=89.0,
             why='a blade pitched 90 deg or more faces edgewise or backwards: no rotor is set there')
 
 
@@ -131,7 +131,7 @@ class PitchLink:
                 'singular')
     delta3_deg: float = spec(-15.0, unit="deg", meaning="nominal pitch-flap coupling at zero collective; both link ends "
                              "placed on the circle about the shaft through the baseline horn point",
-                             source="Table 1; DESIGN.md pitch-link convention", ge=-89.0, le=89.0,
+                             source="Table 1; docs/design.md pitch-link convention", ge=-89.0, le=89.0,
             why='tan(delta3) sets the pitch-flap coupling and is infinite at +/-90 deg')
     horn_spanwise_in: float = spec(0.7, unit="in", meaning="baseline horn attachment, spanwise from the hub center",
                                    source="paper text after Table 2", gt=0.0,
@@ -226,7 +226,7 @@ class ElasticRotor:
 @dataclass(frozen=True, kw_only=True)
 class Rotor:
     blade_count: int = spec(3, meaning="number of blades", source="Table 1", ge=2,
-            why='multiblade coordinates (cyclic pairs, DESIGN.md) need at least two blades')
+            why='multiblade coordinates (cyclic pairs, docs/design.md) need at least two blades')
     radius_in: float = spec(48.0, unit="in", meaning="blade tip radius", source="Table 1", gt=0.0,
             why='a rotor has a radius (zero radius is non-physical)')
     chord_in: float = spec(6.0, unit="in", meaning="blade chord (constant)", source="Table 1", gt=0.0,
@@ -294,10 +294,10 @@ class AirfoilRegion:
 class Aerodynamics:
     loads: str = spec("lifting_line", meaning="air loads: the lifting line, or none (vacuum: no trim, the collective "
                       "from operating.collective_deg, density and airspeed irrelevant)",
-                      source="verification set-up (DESIGN.md: vacuum and fan diagrams)", choices=("lifting_line", "none"))
+                      source="verification set-up (docs/design.md, vacuum and fan)", choices=("lifting_line", "none"))
     section_model: str = spec("linear", meaning="linear section aerodynamics or C81 airfoil tables",
                               source="paper: linear airfoil aerodynamics, then XV-15 tables", choices=("linear", "c81"))
-    unsteady_model: str = spec("quasi_steady", meaning="quasi-steady (DESIGN.md) or attached-flow thin-airfoil theory",
+    unsteady_model: str = spec("quasi_steady", meaning="quasi-steady (docs/design.md) or attached-flow thin-airfoil",
                                source="paper: Fig. 9", choices=("quasi_steady", "thin_airfoil"))
     inflow: str = spec("uniform", meaning="induced inflow: none, or uniform momentum theory", source="assumption A-INFLOW",
                        choices=("none", "uniform"))
@@ -401,7 +401,7 @@ class ModalNumerics:
             why='a count cannot be negative')
     mode_basis: str = spec("trim", meaning="blade modes about the trimmed, deflected state (iterated with the trim) "
                            "or one reference basis per sub-case (the undeflected blade at zero collective)",
-                           source="DESIGN.md: blade modes about the trimmed state; 'reference' measures the choice",
+                           source="docs/design.md: modes about the trimmed state; 'reference' measures the choice",
                            choices=("trim", "reference"))
     beam_elements_yoke: int = spec(3, meaning="beam elements on the yoke for the blade modes",
                                    source="paper: CAMRAD II 3 yoke elements", ge=1,

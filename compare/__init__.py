@@ -1,6 +1,6 @@
 """compare: runs both solvers, tracks and labels modes, finds flutter speeds, diffs against tolerances, reports; the CLI.
 
-Public API (nothing but tests and the CLI imports this package, DESIGN.md):
+Public API (nothing but tests and the CLI imports this package, docs/design.md):
 
 - running: ``plan``, ``run``, ``Task``, ``Outcome``, ``InlineExecutor``, ``ResultCache``;
 - analysis: ``analyze_subcase`` (tracking, matching, labels, flutter per solver),

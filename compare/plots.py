@@ -168,7 +168,7 @@ def trim_plot(trim: pd.DataFrame, members: list[tuple[str, str]]) -> str:
 
 
 def is_fan(analyses: list[SubcaseAnalysis]) -> bool:
-    """A fan (Campbell) diagram: vacuum sub-cases that differ in rotor speed (DESIGN.md verification set-ups)."""
+    """A fan (Campbell) diagram: vacuum sub-cases that differ in rotor speed (docs/design.md verification set-ups)."""
     models = [a.subcase.model for a in analyses]
     return (len(models) > 1 and all(m.aero.loads == "none" for m in models)
             and len({m.operating.rotor_speed_rpm for m in models}) == len(models))

@@ -1,4 +1,4 @@
-"""Code-to-code tolerances with their reasons, and the pass/fail tests that use them (DESIGN.md "The comparison engine")."""
+"""Code-to-code tolerances with their reasons, and the pass/fail tests that use them (docs/design.md, tolerances)."""
 
 from __future__ import annotations
 

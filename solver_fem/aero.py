@@ -1,14 +1,14 @@
 """Lifting-line aerodynamics: panel layout, section loads (linear or C81 coefficients, quasi-steady or
 thin-airfoil unsteady), uniform momentum inflow.
 
-DESIGN.md "Aerodynamics" and "Quasi-steady aerodynamics": 17 equal panels from the root cutout to the tip,
+docs/design.md "Aerodynamics" and "Quasi-steady aerodynamics": 17 equal panels from the root cutout to the tip,
 loads at the panel centers; the section sees the instantaneous air velocity relative to its aerodynamic
 center (on the pitch axis, the quarter chord), with the radial (spanwise) component removed; alpha =
 atan2(U_P, U_T) from the chord line; lift normal to the in-plane relative velocity, drag along it, the section
 moment about the span (nose up) at the pitch axis. Coefficients: cl = a alpha, cd and cm constant (Table 1),
 or the panel's C81 table at (alpha, Mach = U / speed of sound) (solver_fem.airfoil_tables).
 
-Unsteady attached flow (DESIGN.md "Conventions of the elastic stage", `aero.unsteady_model = "thin_airfoil"`):
+Unsteady attached flow (docs/design.md "Conventions of the elastic stage", `aero.unsteady_model = "thin_airfoil"`):
 Theodorsen's theory about the quarter chord (a = -1/2), the resultant in-plane velocity U the free stream
 (magnitude quasi-steady), motions relative to the rotating hub frame in the section's axes: plunge h along
 -n (down), pitch theta about s = c x n (nose up). With b the semichord:
@@ -162,7 +162,7 @@ def airspeed_in_per_s(speed_kt: float) -> float:
 
 
 def momentum_inflow_in_per_s(thrust_lb: float, airspeed: float, density: float, radius_in: float) -> float:
-    """Uniform axial-flight momentum inflow v = T / (2 rho A (V + v)), signed (DESIGN.md).
+    """Uniform axial-flight momentum inflow v = T / (2 rho A (V + v)), signed (docs/design.md).
 
     Solves v^2 + V v - T / (2 rho A) = 0 for the root that vanishes with T.
     A windmill (T < 0) gives v < 0. Raises if the momentum solution does not exist

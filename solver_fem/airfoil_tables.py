@@ -1,7 +1,7 @@
 """C81 airfoil tables as section coefficients: linear interpolation in angle of attack and Mach, complex-step
 differentiable, with the breakpoint rule built into the derivative.
 
-DESIGN.md "Airfoil tables": the local angle of attack and Mach number index the panel's region table; linear
+docs/design.md "Airfoil tables": the local angle of attack and Mach number index the panel's region table; linear
 interpolation in both, the Mach number clamped to the table's range (flagged, for the trim table's
 `mach_clamped_panels`), nothing else. Linearization takes the slope of the interpolant at the trim point; exactly
 at a breakpoint (in angle or Mach) the mean of the two one-sided slopes.

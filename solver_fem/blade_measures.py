@@ -12,7 +12,7 @@ Rotation measures are linearized as e . (delta theta_node - delta theta_hub) wit
 section's own axis matters with precone: the yoke flattens the coned blade, and a cuff flapped 4 deg below its
 coned pitch axis lags about its flapped normal, which about the undeformed axis would read as 0.07 rad of
 feathering per unit lag.
-With precone (DESIGN.md elastic stage) flap and lag keep these hub-frame directions, the pitch axis is the
+With precone (docs/design.md elastic stage) flap and lag keep these hub-frame directions, the pitch axis is the
 coned span, and displacements are measured from the undeformed coned blade (whose points lie at the hub
 center + r e_r); the steady coning is the tip tangent's angle from the plane of rotation, precone included.
 """

@@ -1,6 +1,6 @@
 """Rotor structural damping: zeta on each in-vacuo rotating rotor mode, as a damping matrix in the rotating frame.
 
-DESIGN.md "Structural damping": modes of all rotor motions (gimbal tilt and blade coordinates) at the
+docs/design.md "Structural damping": modes of all rotor motions (gimbal tilt and blade coordinates) at the
 operating rotor speed and trim configuration, shaft held, no aerodynamics, from the undamped symmetric
 problem (centrifugal terms in, Coriolis out). With the shaft held the fe rotor is time-invariant in the hub
 frame: the coordinates are the gimbal tilt in hub axes and the blade coordinates (FeRotor.coordinate_rows),
@@ -22,7 +22,7 @@ from solver_fem.fe_rotor import FeRotor
 def rotor_damping(rotor: FeRotor, state: fe.State, zeta: float):
     """C_r over the rotor coordinates [gimbal tilt in hub axes, blade coordinates] and the rotating
     frequencies (rad/s): 2 zeta omega on each in-vacuo rotating mode at the trim configuration, shaft held,
-    modes of the undamped symmetric problem (DESIGN.md). `rotor` must be the held (trim) model. The last
+    modes of the undamped symmetric problem (docs/design.md). `rotor` must be the held (trim) model. The last
     result is kept on the model and reused for the same configuration, collective and zeta (the march and
     the stability analysis ask for it at the same converged state)."""
     key = (state.positions.tobytes(), state.rotations.tobytes(), float(rotor.collective_rad), float(zeta))

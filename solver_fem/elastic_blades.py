@@ -1,6 +1,6 @@
 """The elastic blades: yoke, cuff and blade as chains of fe beam elements with the Table 4 sections.
 
-DESIGN.md "Conventions of the elastic stage". The beam reference line is the pitch axis, straight and radial
+docs/design.md "Conventions of the elastic stage". The beam reference line is the pitch axis, straight and radial
 through the hub center; section center of mass, tension center, elastic axis and aerodynamic center lie on it.
 - Yoke, hub center to the outer bearing (7.5 in), with a node at the inner bearing (2.5 in): flap and chord EI
   linear in span between the Table 4 end values (sampled at each element's stiffness points), torsion uniform;
@@ -33,7 +33,7 @@ from solver_fem.fe.beam import stiffness_point_fractions
 from solver_fem.rotor_layout import BladeNodes, ElasticMesh, node_stations, section_axes
 
 SHEAR_TO_AXIAL_STIFFNESS = 10.0
-"""GA / EA. DESIGN.md: shear stiffness large enough to change no frequency by more than 0.01 %. The shear
+"""GA / EA. docs/design.md: shear stiffness large enough to change no frequency by more than 0.01 %. The shear
 compliance scales as 1/GA; measured on the Table 4 blade at 742 RPM, GA = 10 EA -> 100 EA raises the
 frequencies below 1 kHz by at most 3.3e-5 (lag 2), so GA = 10 EA sits within ~4e-5 of the shear-rigid limit
 (GA = EA, the fe default, is 3.7e-4 from it and fails). Stiffer still only loses precision: it widens the

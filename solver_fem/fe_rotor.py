@@ -1,6 +1,6 @@
 """The rotor and airframe of a sub-case assembled from solver_fem.fe elements, and what the analysis asks of it.
 
-DESIGN.md "solver_fem — RCAS style": every blade explicit, rigid (rigid bodies on the Table 2 bearings) or
+docs/design.md "solver_fem": every blade explicit, rigid (rigid bodies on the Table 2 bearings) or
 elastic (yoke, cuff and blade beam chains, Table 4); hub (gimbal body), swashplate and one or many nodes per
 blade in the hub frame, which turns at s Omega about +X; the shaft node in the inertial frame, moving with the
 airframe (with the airframe held for the rotor-only trim, or fixed, the shaft and swashplate sit in the hub
@@ -228,7 +228,7 @@ def check_supported(subcase: SubCase) -> None:
         if (m.rotor.blade_model == "elastic"
                 and not math.isclose(m.aero.root_cutout_r_over_R * m.rotor.radius_in, outer.station_in)):
             refuse.append("an aerodynamic root cutout other than the outer bearing on elastic blades (the panels "
-                          "lie on the blade, DESIGN.md elastic stage)")
+                          "lie on the blade, docs/design.md elastic stage)")
     if m.rotor.blade_count < 3:
         refuse.append(f"{m.rotor.blade_count} blades (the gimballed-rotor MBC here needs N >= 3)")
     if refuse:

@@ -1,7 +1,7 @@
 """The lifting line as fe element groups: panel loads (solver_fem.aero) on rigid or elastic blades, and the
 unsteady model's aerodynamic states.
 
-DESIGN.md aerodynamics: 17 equal panels from the root cutout (the outer bearing, 7.5 in, for the elastic
+docs/design.md aerodynamics: 17 equal panels from the root cutout (the outer bearing, 7.5 in, for the elastic
 blade) to the tip, loads at the panel centers on the pitch axis; the air velocity relative to the section is
 (V + v) e_X minus the section's inertial velocity, its spanwise part removed; the section angle comes from the
 section's own orientation, so on an elastic blade it includes the built-in twist, the elastic twist and the
@@ -51,7 +51,7 @@ from solver_fem.rotor_layout import E_X
 
 @dataclass
 class FlightCondition:
-    """What the lifting line needs besides the state; the inflow is frozen in stability (DESIGN.md)."""
+    """What the lifting line needs besides the state; the inflow is frozen in stability (docs/design.md)."""
 
     airspeed_in_per_s: float = 0.0
     inflow_in_per_s: float = 0.0

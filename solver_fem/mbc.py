@@ -1,6 +1,6 @@
 """Multiblade coordinate transformation of per-blade rotating DOFs and of second-order coefficient matrices.
 
-Convention (cases/results.py, DESIGN.md): blade k at psi_k = psi + 2 pi k / N;
+Convention (cases/results.py, docs/design.md): blade k at psi_k = psi + 2 pi k / N;
 u_0 = (1/N) sum u_k, u_nc = (2/N) sum u_k cos(n psi_k), u_ns = (2/N) sum u_k sin(n psi_k),
 u_d = (1/N) sum u_k (-1)^k (even N). The inverse is
 u_k = u_0 + sum_n (u_nc cos n psi_k + u_ns sin n psi_k) + u_d (-1)^k.

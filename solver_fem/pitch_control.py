@@ -5,7 +5,7 @@ Horn and swashplate ends sit on the circle through the paper's horn point at the
 blade body, or the elastic cuff at 2.5 in) to the swashplate end (an offset of the swashplate node). The
 collective moves every swashplate end along the shaft, keeping the link length (`PitchControl.set_collective`);
 delta3, its change with collective and the link's cancellation of the gimbal's turn of each blade about its
-span come out of the geometry. Undersling and precone (DESIGN.md elastic stage): the horn point lies on the
+span come out of the geometry. Undersling and precone (docs/design.md elastic stage): the horn point lies on the
 coned span from the hub center (0.7 in along it, 2.6 in chordwise, delta3 as above), and the swashplate end
 directly aft of it along the shaft at zero collective, both moved with the hub center.
 """

@@ -1,6 +1,6 @@
 """Pitch-link geometry: horn and swashplate points from delta3, swashplate travel with collective, effective delta3.
 
-DESIGN.md "Pitch link and delta3". Everything is written for blade 0 in the
+docs/design.md "Pitch link and delta3". Everything is written for blade 0 in the
 hub frame at zero deflection with three physical directions: the span e_r, the
 direction of motion e_t (leading edge at zero pitch) and the shaft axis e_x
 (aft, downstream). The chordwise offset of the horn is measured toward the
@@ -18,7 +18,7 @@ position for a commanded collective theta_c is
 
     x_s(theta_c) = c sin(theta_c) + sqrt(L^2 - c^2 (1 - cos theta_c)^2).
 
-Precone (DESIGN.md elastic stage): the horn point is coned with the pitch axis, (e_r, e_t, e_x) become the
+Precone (docs/design.md elastic stage): the horn point is coned with the pitch axis, (e_r, e_t, e_x) become the
 blade's coned axes, and the swashplate end still lies directly aft of the horn point along the shaft e_X =
 cos(beta_p) e_x - sin(beta_p) e_r at zero collective. Nose-up pitch moves the horn by c (1 - cos theta) e_t +
 c sin(theta) e_x, and the length condition |c (1 - cos theta) e_t + c sin(theta) e_x - x_s e_X| = L gives

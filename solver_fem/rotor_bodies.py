@@ -3,7 +3,7 @@
 Mass properties from a 32-point Gauss integration along each straight segment: 0.06 lb/in from the hub center
 to the tip, 0.03 lb/in on each of yoke and cuff where they run side by side (dual load path), with the Table 4
 section inertias (flap about the chord line, chord about the thickness axis; halved where yoke and cuff run
-side by side; turning with the built-in twist on the blade). DESIGN.md "Shared modeling conventions", Mass.
+side by side; turning with the built-in twist on the blade). docs/design.md "Shared modeling conventions", Mass.
 Segments run along each blade's (coned) span from the hub center, which undersling moves along the shaft
 (rotor_layout); the hub body's node is the hub center.
 """

@@ -8,7 +8,7 @@
   gimbal); with the shaft held in the hub frame it is simply fixed.
 - Bearings (Table 2) as six-component connectors; infinite components are constraint equations. Rigid blades
   join the hub (side a) and the cuff/blade body in blade axes (span, lead, span x lead: coned with the
-  precone). Elastic blades (DESIGN.md
+  precone). Elastic blades (docs/design.md
   elastic stage): the inner bearing joins the yoke node at 2.5 in and the cuff root (axially free), the outer
   bearing the yoke tip and the cuff tip at 7.5 in (axially rigid), translations in the yoke's section axes
   there, rotations as the relative rotation vector (equal rotational stiffnesses, so its axes do not matter).

@@ -6,7 +6,7 @@ looked up here by its role.
 
 Blade k sits at azimuth psi_k = 2 pi k / N in the direction of rotation, measured from +Z (cases.results):
 unconed span e_r0 = (0, -s sin psi_k, cos psi_k), lead (direction of motion) e_t = s e_X x e_r0, s the
-rotation sign. Precone beta_p (DESIGN.md elastic stage, A-PRECONE: positive upstream) turns the span about
+rotation sign. Precone beta_p (docs/design.md elastic stage, A-PRECONE: positive upstream) turns the span about
 the lead axis toward -X: e_r = cos(beta_p) e_r0 - sin(beta_p) e_X, and the blade's own axial direction with
 it, e_x = s e_r x e_t = cos(beta_p) e_X + sin(beta_p) e_r0; e_t stays in the plane of rotation. A blade's
 section axes at zero pitch are (e_r, e_t, e_r x e_t = s e_x); nose-up pitch turns them about the (coned)
@@ -85,7 +85,7 @@ def node_stations(element_ends: np.ndarray) -> np.ndarray:
 
 @dataclass(frozen=True)
 class ElasticMesh:
-    """Element end stations (in, from the hub center) of the yoke, cuff and blade (DESIGN.md elastic stage)."""
+    """Element end stations (in, from the hub center) of the yoke, cuff and blade (docs/design.md elastic stage)."""
 
     yoke_in: np.ndarray
     cuff_in: np.ndarray

@@ -1,7 +1,7 @@
 """Zero-torque trim by direct time integration of the fe-assembled rotor: quasi-static predictor,
 fe generalized-alpha march, collective controller.
 
-The airframe is held at zero deflection (rotor-only trim, DESIGN.md): the held model (FeRotor built with
+The airframe is held at zero deflection (rotor-only trim, docs/design.md): the held model (FeRotor built with
 airframe="held") has its shaft node fixed. The predictor solves the steady equations in the hub frame
 (rates zero) together with zero torque and, with uniform inflow, the momentum equation, by Newton on
 (DOF increments, constraint multipliers, collective, inflow) with fe's assembled tangents plus difference

@@ -2,7 +2,7 @@
 
 Each panel's load follows from the instantaneous air velocity relative to its aerodynamic centre, W,
 resolved on the section's chord c (toward the leading edge) and normal n; the radial component is ignored
-(DESIGN.md, quasi-steady aerodynamics). With wc = W.c, wn = W.n, U = |(wc, wn)|, the angle of attack is
+(docs/design.md, quasi-steady aerodynamics). With wc = W.c, wn = W.n, U = |(wc, wn)|, the angle of attack is
 alpha = atan2(wn, -wc) and the Mach number U / a; per unit 1/2 rho chord width the force is
 
     f_c c + f_n n,   f_c = U (cl wn + cd wc),   f_n = U (cd wn - cl wc)

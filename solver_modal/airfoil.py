@@ -1,7 +1,7 @@
 """Section coefficients cl, cd, cm of every aerodynamic panel as functions of angle of attack and Mach number:
 the linear model of Table 1, or the case's C81 tables by radial region, with the slopes the linearization uses.
 
-C81 tables (DESIGN.md "Airfoil tables"): linear interpolation in angle of attack and Mach, the Mach number
+C81 tables (docs/design.md "Airfoil tables"): linear interpolation in angle of attack and Mach, the Mach number
 clamped to the table's range (counted, for the trim table's warning column), nothing else. The slope of the
 interpolant is taken analytically in its cell; exactly at a breakpoint (angle or Mach) it is the mean of the two
 one-sided slopes. "Exactly" is to BREAKPOINT_TOLERANCE of the neighbouring cell width: a trimmed state only

@@ -551,7 +551,7 @@ YOKE, CUFF_BLADE = 0, 1
 
 
 def build_beam_blade(case: SubCase) -> BeamBlade:
-    """The elastic Table 4 blade of a sub-case in nodal coordinates (DESIGN.md "Conventions of the elastic
+    """The elastic Table 4 blade of a sub-case in nodal coordinates (docs/design.md "Conventions of the elastic
     stage"): the yoke from the hub centre to the outer bearing, clamped, with a node at the inner bearing;
     the cuff/blade from the inner bearing to the tip, held axially by the outer bearing; mass halved on
     yoke and cuff where they run side by side; twist on the blade only."""

@@ -21,7 +21,7 @@ from .kinematics import rotate_by_vector, rotation_x
 
 @dataclass(frozen=True)
 class Mount:
-    """Where the blade's own frame sits in the gimbal-fixed hub frame (DESIGN.md "Conventions of the elastic
+    """Where the blade's own frame sits in the gimbal-fixed hub frame (docs/design.md "Conventions of the elastic
     stage"): coned by the precone about the hub centre (the span x turned toward z, upstream), then moved along
     the shaft by the undersling (negative: downstream). A blade model writes its kinematics in its own frame
     (x along the coned pitch axis) and returns them mounted; the hub frame's directions name the coordinates."""
@@ -60,7 +60,7 @@ def mount(case) -> Mount:
 
 @dataclass(frozen=True)
 class PitchLink:
-    """Horn point and swashplate end at zero collective (DESIGN.md pitch-link convention) and the link spring."""
+    """Horn point and swashplate end at zero collective (docs/design.md pitch-link convention) and the link spring."""
 
     horn_pos: np.ndarray        # (3,) horn attachment at zero collective and deflection, blade frame
     swash_pos: np.ndarray       # (3,) swashplate end at zero collective, hub frame (directly aft of the mounted horn)
@@ -89,7 +89,7 @@ class PitchLink:
 
 
 def horn_geometry(pl, delta3_rad: float, where: Mount = Mount()) -> tuple[np.ndarray, np.ndarray]:
-    """Horn point (blade frame) on the circle about the pitch axis through the baseline horn point (DESIGN.md),
+    """Horn point (blade frame) on the circle about the pitch axis through the baseline horn point (docs/design.md),
     and the swashplate end (hub frame) directly aft of the mounted horn point: the link is parallel to the shaft
     at zero collective, with precone and undersling too."""
     radius = math.hypot(pl.horn_spanwise_in, pl.horn_chordwise_in)

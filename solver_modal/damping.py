@@ -3,7 +3,7 @@
 The rotor's coordinates here are the gimbal tilt (in the axes of blade 0) and every blade's own
 coordinates (all rigid-blade motions, or the retained elastic modes): the modes of the undamped
 symmetric problem about the trim (centrifugal terms in, Coriolis out, airframe fixed) get
-C_r = M Phi diag(2 zeta omega) Phi^T M, assembled in the rotating frame (DESIGN.md).
+C_r = M Phi diag(2 zeta omega) Phi^T M, assembled in the rotating frame (docs/design.md).
 """
 
 from __future__ import annotations

@@ -9,7 +9,7 @@ direction), s = rotor.rotation. Blade k's span axis is (cos psi_k, sin psi_k, 0)
 with psi_k measured from +Z in the direction of rotation, for either sign of s.
 For s = +1 the map is a reflection; positions and forces map with P, rotation
 vectors (pseudovectors) with det(P) P. Reversing the rotation therefore only
-mirrors the airframe shapes seen by the rotor (DESIGN.md, rotation convention).
+mirrors the airframe shapes seen by the rotor (docs/design.md, rotation convention).
 
 Blade frame (rotating with the shaft, not with the gimbal): x along the span,
 y toward the leading edge (direction of rotation), z upstream (flap up). Nose-up
@@ -144,7 +144,7 @@ def build_airframe(case: SubCase, lock_pylon: bool = False) -> AirframeModel:
 
 
 def panel_centres(case: SubCase) -> np.ndarray:
-    """Radial stations of the aerodynamic panels' centres (DESIGN.md: equal widths from the root cutout)."""
+    """Radial stations of the aerodynamic panels' centres (docs/design.md: equal widths from the root cutout)."""
     a, R = case.model.aero, case.model.rotor.radius_in
     edges = np.linspace(a.root_cutout_r_over_R * R, R, a.panel_count + 1)
     return 0.5 * (edges[1:] + edges[:-1])

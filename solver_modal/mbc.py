@@ -1,4 +1,4 @@
-"""Multiblade coordinates: the basis of DESIGN.md ("Results") and the transformation of mixed-coordinate
+"""Multiblade coordinates: the basis of docs/design.md ("Results") and the transformation of mixed-coordinate
 matrices to the fixed frame."""
 
 from __future__ import annotations
@@ -11,7 +11,7 @@ from .geometry import SystemModel
 
 
 def mbc_basis(N: int, psi0: np.ndarray, omega: float):
-    """B[s, k, m] = basis_m(psi_k): q_k = sum_m B z_m, with derivatives and the inverse (DESIGN.md)."""
+    """B[s, k, m] = basis_m(psi_k): q_k = sum_m B z_m, with derivatives and the inverse (docs/design.md)."""
     psi = psi0[:, None] + 2 * math.pi * np.arange(N)[None] / N
     cols, d1, d2, w = [np.ones_like(psi)], [np.zeros_like(psi)], [np.zeros_like(psi)], [1.0 / N]
     for h in range(1, (N - 1) // 2 + 1):

@@ -2,7 +2,7 @@
 basis the trim and stability use: the lowest flap, lag and torsion modes (numerics.modal counts).
 
 The mass and stiffness matrices of the nodal coordinates are those of the undamped symmetric problem about
-a state d (centrifugal terms in, Coriolis out; DESIGN.md "Conventions of the elastic stage"):
+a state d (centrifugal terms in, Coriolis out; docs/design.md "Conventions of the elastic stage"):
 
     M = sum_p m_p J_p^T J_p,
     K = d2(strain + bearings + link)/dd2 - Omega^2 sum_p m_p (J_xp^T J_xp + J_yp^T J_yp) + sum_p m_p a*_p . H_p

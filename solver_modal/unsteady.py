@@ -1,7 +1,7 @@
 """Unsteady attached-flow aerodynamics in the linearized equations: thin-airfoil theory with Theodorsen's C(k)
 realized by a few aerodynamic states per panel (a fitted rational approximation), and the apparent-mass loads.
 
-Conventions (DESIGN.md "Unsteady attached flow"): each panel is a section pitching about its quarter chord (the
+Conventions (docs/design.md "Unsteady attached flow"): each panel is a section pitching about its quarter chord (the
 pitch axis, a = -1/2) and plunging normal to its chord, in the free stream of its resultant velocity U (frozen
 at trim). Motions are measured relative to the rotating hub frame, in section axes: plunge h along -n (down),
 pitch theta about the span s = c x n (nose up). With b the semichord:

@@ -3,7 +3,7 @@
 Force = C v over the listed nodes' DOFs, v their rates relative to their
 frames, in frame coordinates: a rigid spin of the frame costs nothing, and a
 damping matrix built from rotating modes acts in the rotating frame, as
-DESIGN.md's structural damping (2 zeta omega on each in-vacuo rotating mode)
+docs/design.md's structural damping (2 zeta omega on each in-vacuo rotating mode)
 requires.
 """
 

@@ -10,7 +10,7 @@ from compare.coordinates import coordinate_inertias, coordinate_scales, scaled_s
 
 
 def test_rigid_pylon_inertia_is_the_design_value(pylon_subcase):
-    # DESIGN.md verification ladder: rotor mass at the hub plus mast, about 52.5 lb-in-s^2
+    # docs/design.md verification ladder: rotor mass at the hub plus mast, about 52.5 lb-in-s^2
     assert coordinate_inertias(pylon_subcase)["pylon_pitch"] == pytest.approx(52.5, abs=0.05)
 
 

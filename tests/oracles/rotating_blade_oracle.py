@@ -943,7 +943,7 @@ def rotating_cantilever_static_coning(
 # --- the paper's Table 4 blade (dual load path) -------------------------------
 
 GRAVITY_IN_PER_S2 = 386.0886
-"""Standard gravity (DESIGN.md shared constants): Table 1 gives weights, mass = weight / g."""
+"""Standard gravity (docs/design.md shared constants): Table 1 gives weights, mass = weight / g."""
 
 
 @dataclass(frozen=True)
@@ -1116,7 +1116,7 @@ def table4_model(
         extra = offset(member)
         return lambda x: base(x) + extra(x)
 
-    # Axial forces / Omega^2 (DESIGN.md dual load path): the cuff is axially
+    # Axial forces / Omega^2 (docs/design.md dual load path): the cuff is axially
     # free at the inner bearing, so it is compressed by its own centrifugal
     # force; the outer bearing passes cuff + blade centrifugal force into the
     # yoke tip; inboard of 2.5 in the yoke carries everything outboard.

@@ -10,7 +10,7 @@ sub-case is marked slow (``pytest -m slow tests/parity``). A sub-case a solver
 does not support yet, or whose airfoil tables are missing, is skipped with
 that reason: a parity test never passes without comparing.
 
-Tolerances are the DESIGN.md defaults (compare.tolerances.Tolerances): the
+Tolerances are the docs/design.md defaults (compare.tolerances.Tolerances): the
 paper's two codes agree about that well in its figures, and the two solvers
 here implement the same shared conventions, so they should do at least as well.
 

@@ -204,7 +204,7 @@ def test_modal_super_element_and_lumped_mass_convention():
     # translations and rotations. Alone: the table frequencies. With a rigid
     # mass m at the hub: M = I + m Phi_t^T Phi_t (hand, 2x2). With that mass
     # first removed from the modal mass (M = I - m Phi_t^T Phi_t, the
-    # DESIGN.md default) and the body added back: the table frequencies again.
+    # docs/design.md default) and the body added back: the table frequencies again.
     omega = np.array([3.0, 7.0])
     shapes = np.array([[1.0, 0.0, 0.3, 0.0, 0.0, 0.1], [0.0, 0.5, 1.0, 0.2, 0.0, 0.0]])
     translation = shapes[:, :3]

@@ -1,5 +1,5 @@
 """solver_fem's C81 tables: the interpolant against an independent one, the slopes complex steps see (the
-breakpoint rule), the Mach clamp, and a rotor trim placed exactly on a breakpoint (DESIGN.md "Airfoil
+breakpoint rule), the Mach clamp, and a rotor trim placed exactly on a breakpoint (docs/design.md "Airfoil
 tables")."""
 
 from __future__ import annotations

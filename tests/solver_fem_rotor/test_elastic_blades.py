@@ -101,7 +101,7 @@ def test_yoke_mesh_has_its_node_at_the_inner_bearing():
 
 
 def test_mass_and_section_inertia_add_up():
-    # Table 1 / DESIGN.md: 0.06 lb/in from the hub center to the tip, 0.03 lb/in each on yoke and cuff
+    # Table 1 / docs/design.md: 0.06 lb/in from the hub center to the tip, 0.03 lb/in each on yoke and cuff
     # between the bearings: 8.64 lb for three 48 in blades; section inertias likewise 48 in worth per blade.
     (sc,) = resolve(FIG7)
     beams = build_fe_rotor(sc, airframe="held").elastic.beams
@@ -134,7 +134,7 @@ def test_element_counts_are_read():
 
 # ----- vacuum: the fan cases and the oracle ----------------------------------------------------------------------
 def _oracle_frequencies(collective_deg, rpm=RPM):
-    # the outer bearing axially rigid along the yoke's section axis, as DESIGN.md measures it (the oracle's
+    # the outer bearing axially rigid along the yoke's section axis, as docs/design.md measures it (the oracle's
     # default holds it along the hub's), and linearized about the static pitch deflection at collective
     modes = _oracle().table4_blade_frequencies(rpm, collective_deg, n_modes=9, outer_bearing_axis="yoke",
                                                 about_static_pitch=True)
@@ -188,7 +188,7 @@ def test_table4_blade_at_30_deg_collective_beside_the_oracle():
 
 
 def test_shear_stiffness_changes_no_frequency_by_more_than_a_hundredth_of_a_percent():
-    # DESIGN.md: GA large enough to change no frequency by more than 0.01 %. The shear compliance scales
+    # docs/design.md: GA large enough to change no frequency by more than 0.01 %. The shear compliance scales
     # as 1/GA: from GA = 10 EA (the model's) to 100 EA the blade frequencies below 1 kHz rise by at most
     # 7.1e-5 (lag 3; measured), which is 0.9 of the whole way to the shear-rigid limit, so every one sits
     # within 1e-4 of it. (GA = EA, the fe default, is 3.7e-4 from it on lag 2 and fails.)

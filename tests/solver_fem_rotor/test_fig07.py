@@ -101,7 +101,7 @@ def test_fig07_nine_elements_reproduce_twelve():
 
 
 def test_fig07_mbc_matrices_are_the_same_at_every_station():
-    # axial flow: the multiblade coefficient matrices are constant in azimuth (DESIGN.md ladder 2); a
+    # axial flow: the multiblade coefficient matrices are constant in azimuth (docs/design.md ladder 2); a
     # periodic coefficient left by a wrong transformation would be O(1) of the entry. Measured 3e-9 of the
     # largest entry (the time-derivative differencing of T and the reuse of the first station's tangents,
     # both ~1e-8); 1e-6 leaves room without hiding a 1/rev term.

@@ -1,4 +1,4 @@
-"""DESIGN.md verification ladder, level 2, for solver_fem's rigid-rotor model (and Floquet vs constant coefficient)."""
+"""docs/design.md ladder, level 2, for solver_fem's rigid-rotor model (and Floquet vs constant coefficient)."""
 
 from __future__ import annotations
 
@@ -102,7 +102,7 @@ def test_rotor_and_mast_mass():
 
 def test_gimbal_modes_in_vacuum_sit_at_nu_plus_minus_one():
     # verification-data.md: gimbal of N >= 3 blades, nu^2 = 1 + K/(I_G Omega^2), I_G = (N/2) I_b;
-    # fixed-frame frequencies (nu +/- 1)/rev. Set-up per DESIGN.md ladder 2: rigid support, single load
+    # fixed-frame frequencies (nu +/- 1)/rev. Set-up per docs/design.md ladder 2: rigid support, single load
     # path, feathering locked, no section inertia, nu = 1.3, rotor structural damping off.
     i_g = 1.5 * blade_flap_inertia()
     spring = (1.3**2 - 1.0) * i_g * OMEGA**2
@@ -128,7 +128,7 @@ def _expected_pylon():
 
 
 def test_rigid_pylon_in_vacuum_free_gimbal_no_rotor_damping():
-    # DESIGN.md ladder 2: inertia ~52.5 lb-in-s^2 (rotor mass at the hub plus mast), 6.37 Hz, 2.5 %.
+    # docs/design.md ladder 2: inertia ~52.5 lb-in-s^2 (rotor mass at the hub plus mast), 6.37 Hz, 2.5 %.
     inertia, f_hz, zeta = _expected_pylon()
     assert inertia == pytest.approx(52.5, abs=0.05)
     sc = subcase(FIG3, rotor=dict(gimbal_spring_in_lb_per_rad=0.0, structural_damping_ratio=0.0))
@@ -149,7 +149,7 @@ def test_rigid_pylon_in_vacuum_free_gimbal_no_rotor_damping():
 
 def test_rigid_pylon_with_rotor_damping_matches_independent_three_dof_model():
     # With the rotor's 1 % on, the rotating-frame damper on the gimbal (1 % of its 1/rev in-vacuo
-    # rotating mode) adds damping to the pylon mode (DESIGN.md: about 2.8 %). Independent model written
+    # rotating mode) adds damping to the pylon mode (docs/design.md: about 2.8 %). Independent model written
     # here: pylon alpha and the disk tilt gamma relative to the shaft (shaft axes, small angles):
     #   I_G (theta'' ) + I_p w (theta' x e_x) = -c_g (gamma' - w e_x x gamma),  theta = alpha e_y + gamma
     #   I alpha'' + c alpha' + k alpha = e_y . c_g (gamma' - w e_x x gamma)
@@ -177,7 +177,7 @@ def test_rigid_pylon_with_rotor_damping_matches_independent_three_dof_model():
     lam = lam[lam.imag > 0]
     expected = lam[np.argmin(np.abs(lam.imag / (2 * math.pi) - f_hz))]
     zeta_expected = -expected.real / abs(expected)
-    assert zeta_expected == pytest.approx(0.028, abs=0.001)   # DESIGN.md "2.8 %"
+    assert zeta_expected == pytest.approx(0.028, abs=0.001)   # docs/design.md "2.8 %"
     sc = subcase(FIG3, rotor=dict(gimbal_spring_in_lb_per_rad=0.0, structural_damping_ratio=0.01))
     models = build_pair(sc, lock_feathering=True, section_inertia=False)
     got = _pylon_root(vacuum_stability(sc, models), f_hz)

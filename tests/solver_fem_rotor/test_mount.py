@@ -48,7 +48,7 @@ def variant(name, *, speeds=None, rotor=None, operating=None):
 # ----- geometry --------------------------------------------------------------------------------------------------
 @pytest.mark.parametrize("name", [FIG3, FIG4, FIG7])
 def test_blades_hang_from_the_hub_center_coned_and_the_link_stays_parallel_to_the_shaft(name):
-    """DESIGN.md elastic stage: every blade point at hub center + r e_r, the hub center -u e_X from the pivot,
+    """docs/design.md elastic stage: every blade point at hub center + r e_r, the hub center -u e_X from the pivot,
     e_r coned upstream by the precone; horn point 0.7 in along the coned span and 2.6 in chordwise (delta3 -15:
     on the circle through them, rotor_layout / pitch_link), the swashplate end L = 12 in straight aft of it."""
     u, precone = -1.92, math.radians(5.0)
@@ -116,7 +116,7 @@ def symmetric_top_frequencies_hz(sc) -> np.ndarray:
     and M = N m R (parallel axes, every point u along the shaft). A tilt (gamma_y + i gamma_z) e^{i w t} whirling
     at w in the fixed frame, the rotor spinning at Omega, with the gimbal spring K: A w^2 - C Omega w - K = 0
     (nutation the positive root, precession the negative one). With u = 0, A = C / 2 and the roots are
-    (1 +- nu) Omega with nu^2 = 1 + K / (A0 Omega^2): DESIGN.md's statement. With u != 0, A != C / 2: no
+    (1 +- nu) Omega with nu^2 = 1 + K / (A0 Omega^2): docs/design.md's statement. With u != 0, A != C / 2: no
     rotating-frame frequency nu makes both roots nu +- 1 per rev; what replaces it is this quadratic, whose
     roots in the rotating frame, w -+ Omega, are no longer equal."""
     r = sc.model.rotor

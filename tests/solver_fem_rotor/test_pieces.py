@@ -24,7 +24,7 @@ def test_pitch_link_gives_nominal_delta3_at_zero_collective():
 
 
 def test_baseline_horn_sits_near_the_papers_coordinates():
-    # DESIGN.md: the baseline -15 deg sits 0.07 deg from the paper's (0.7, 2.6) horn.
+    # docs/design.md: the baseline -15 deg sits 0.07 deg from the paper's (0.7, 2.6) horn.
     link = PitchLinkGeometry.from_case(PitchLink(delta3_deg=-15.0))
     assert -math.degrees(math.atan(0.7 / 2.6)) == pytest.approx(-15.07, abs=0.005)
     assert link.spanwise_in == pytest.approx(0.7, abs=0.005)
@@ -32,7 +32,7 @@ def test_baseline_horn_sits_near_the_papers_coordinates():
 
 
 def test_collective_changes_delta3_and_control_stiffness_as_design_states():
-    # DESIGN.md: at 30 deg collective "delta3 about -17.5 deg, control stiffness about 0.72 of its
+    # docs/design.md: at 30 deg collective "delta3 about -17.5 deg, control stiffness about 0.72 of its
     # zero-collective value". "About" is read as the last quoted digit: +/-0.1 deg and +/-0.01.
     link = PitchLinkGeometry.from_case(PitchLink(delta3_deg=-15.0))
     theta = math.radians(30.0)
@@ -139,7 +139,7 @@ def _oscillator_march(mass, stiffness, h, rho, steps, q0=1.0):
 
 
 def test_integrator_conserves_energy_without_dissipation():
-    # DESIGN.md ladder 1: rho_infinity = 1 is the trapezoidal rule, which conserves the energy of a
+    # docs/design.md ladder 1: rho_infinity = 1 is the trapezoidal rule, which conserves the energy of a
     # linear undamped oscillator exactly; only the Newton tolerance (1e-14) and rounding remain.
     # 400 steps = 16 periods (omega = 5 rad/s): the property is per step, so drift would show long before
     mass, stiffness = 2.0, 50.0

@@ -121,7 +121,7 @@ def table4_frequencies(sc):
 
 def test_table4_blade_at_742_rpm_matches_the_independent_oracle():
     modes = table4_frequencies(subcase(FAN_742))
-    # the oracle's outer bearing holds the cuff/blade along the yoke's axis, as the beam model does (DESIGN.md);
+    # the oracle's outer bearing holds the cuff/blade along the yoke's axis, as the beam model does (docs/design.md);
     # at zero collective its straight-state linearization leaves out 3e-5 (its own estimate)
     oracle = table4_blade_frequencies(742.0, outer_bearing_axis="yoke", about_static_pitch=True)
     ours = modes.all_frequency_hz[:6]

@@ -1,4 +1,4 @@
-"""Verification ladder, level 2 (DESIGN.md) for solver_modal, plus Floquet vs constant coefficients (level 1).
+"""Verification ladder, level 2 (docs/design.md) for solver_modal, plus Floquet vs constant coefficients (level 1).
 
 Expected values are computed here from the model's own masses and published closed forms
 (reference/verification-data.md: rigid flapping blade and gimbal).
@@ -35,7 +35,7 @@ which would show at 1e-3 or more."""
 
 
 def blade_flap_inertia(sc) -> float:
-    """I_b = integral m r^2 dr from the hub centre to the tip (0.06 lb/in, DESIGN.md mass convention)."""
+    """I_b = integral m r^2 dr from the hub centre to the tip (0.06 lb/in, docs/design.md mass convention)."""
     r = sc.model.rotor
     return r.weight_per_length_lb_per_in / GRAVITY_IN_PER_S2 * r.radius_in**3 / 3.0
 
@@ -85,7 +85,7 @@ def test_rigid_pylon_in_vacuum_with_free_gimbal():
     sc = bare_rotor(subcase(FIG3), gimbal_spring=0.0)
     p = sc.model.airframe.rigid_pylon
     inertia = pylon_inertia(sc)
-    assert inertia == pytest.approx(52.5, abs=0.05)   # DESIGN.md: about 52.5 lb-in-s^2
+    assert inertia == pytest.approx(52.5, abs=0.05)   # docs/design.md: about 52.5 lb-in-s^2
     res = solver_modal.analyze(sc, lock_feathering=True, aero=False, rotor_damping=False)
     natural, zeta = pylon_root(res)
     np.testing.assert_allclose(natural, math.sqrt(p.pitch_spring_in_lb_per_rad / inertia), rtol=EXACT)
@@ -131,7 +131,7 @@ def test_rigid_pylon_damping_with_rotor_structural_damping():
     natural, zeta = pylon_root(res)
     expected_natural, expected_zeta = spinning_disk_on_pylon(sc, sc.model.rotor.structural_damping_ratio)
     np.testing.assert_allclose([natural, zeta], [expected_natural, expected_zeta], rtol=EXACT)
-    assert zeta == pytest.approx(0.028, abs=0.0005)    # DESIGN.md: 2.8 % with the rotor's 1 % on
+    assert zeta == pytest.approx(0.028, abs=0.0005)    # docs/design.md: 2.8 % with the rotor's 1 % on
 
 
 def blade_element_zero_torque(sc, speed_kt):
@@ -251,7 +251,7 @@ def test_floquet_agrees_with_constant_coefficients_in_axial_flow():
 
 
 def test_pitch_link_geometry_at_30_deg_collective():
-    """DESIGN.md: at 30 deg collective the effective delta3 is about -17.5 deg and the control
+    """docs/design.md: at 30 deg collective the effective delta3 is about -17.5 deg and the control
     stiffness about 0.72 of its zero-collective value."""
     from solver_modal.trim import spring_hessian
 
@@ -269,7 +269,7 @@ def test_pitch_link_geometry_at_30_deg_collective():
     coupling0 = h0[2, 1] / (h0[2, 2] - k_bearing)
     # the case's delta3 is met exactly at zero collective (both link ends on the horn circle)
     assert math.degrees(-math.atan(coupling0)) == pytest.approx(-15.0, abs=1e-6)
-    assert math.degrees(-math.atan(coupling30)) == pytest.approx(-17.5, abs=0.15)  # "about" in DESIGN.md
+    assert math.degrees(-math.atan(coupling30)) == pytest.approx(-17.5, abs=0.15)  # "about" in docs/design.md
     assert ratio == pytest.approx(0.72, abs=0.01)
 
 

@@ -99,7 +99,7 @@ def test_fig6_wing_beam_is_the_mode_that_goes_unstable(accounting, band):
 
 def test_inflow_model_hardly_matters():
     """Paper: CAMRAD II used uniform inflow, RCAS none, and 'the results are essentially identical'.
-    2 kt is DESIGN.md's flutter-speed tolerance between codes."""
+    2 kt is docs/design.md's flutter-speed tolerance between codes."""
     import solver_modal
     from modal_testing import subcase, variant, zero_crossing
 

@@ -148,7 +148,7 @@ def fig7():
 
 
 def test_unsteady_aerodynamics_leave_the_trim_unchanged():
-    """A periodic steady state in the rotating frame carries no unsteady load (DESIGN.md): the Fig. 9 trim is
+    """A periodic steady state in the rotating frame carries no unsteady load (docs/design.md): the Fig. 9 trim is
     the Fig. 7 trim, to the trim tolerance."""
     steady, unsteady = fig7().trim, fig9().trim
     for column in ("commanded_collective_deg", "pitch_075_deg", "thrust_lb", "inflow_ft_per_s"):

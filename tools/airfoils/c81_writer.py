@@ -1,6 +1,6 @@
 """Write airfoil tables in the standard fixed-column C81 layout (the layout cases.c81 reads).
 
-Layout (shared/reference/verification-data.md): name in columns 1-30, six
+Layout (docs/reference-data.md, C81 layout): name in columns 1-30, six
 2-column counts; for lift, drag and moment a Mach line (columns 1-7 blank,
 then up to nine 7-column fields, continuing on further lines) and one row per
 angle (angle in columns 1-7, coefficients in 7-column fields, continuing on
