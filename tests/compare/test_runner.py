@@ -21,7 +21,10 @@ def test_inline_run_skips_what_a_solver_refuses(fake_modules):
 
 def test_real_solvers_never_crash_a_run():
     # whatever the real solvers support today, every task ends as ok, skipped with a reason, or failed with one
-    outcomes = run(plan(resolve(FIG03)[:1], ["modal", "fem"]), workers=1)
+    (subcase,) = resolve(FIG03)[:1]
+    two_speeds = dataclasses.replace(subcase.model.operating, speeds_kt=(100.0, 120.0))   # the run, not the sweep
+    subcase = dataclasses.replace(subcase, model=dataclasses.replace(subcase.model, operating=two_speeds))
+    outcomes = run(plan([subcase], ["modal", "fem"]), workers=1)
     assert [o.solver for o in outcomes] == ["modal", "fem"]
     assert all(o.status in (OK, SKIPPED, FAILED) and (o.status == OK or o.reason) for o in outcomes)
 

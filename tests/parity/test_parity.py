@@ -4,9 +4,10 @@ These are the guard later physics changes run against. The default run covers
 a representative sub-case of each modeling stage: the rigid pylon with the
 single load path (Fig. 3), the rigid dual-load-path rotor on the wing modes
 (Fig. 6, which covers the dual load path of Figs. 4-5 too) and the elastic
-rotor (Fig. 7). Measured FE solver times: about 6 s for Fig. 3, 145 s for
-Fig. 6 (a Fig. 4 member alone takes 90 s, so it is left to -m slow); every other paper
-sub-case is marked slow (``pytest -m slow tests/parity``). A sub-case a solver
+rotor (Fig. 7, at 8 of its 18 airspeeds: REPRESENTATIVE_SPEEDS_KT). Measured
+on two loaded cores: Fig. 3 about 25 s, Fig. 6 about 30 s, Fig. 7 about 140 s
+for the whole sweep. Every paper sub-case, whole, is in the slow set
+(``pytest -m slow tests/parity``). A sub-case a solver
 does not support yet, or whose airfoil tables are missing, is skipped with
 that reason: a parity test never passes without comparing.
 
@@ -21,11 +22,12 @@ the FE root; a difference of formulation or convention stays where it is. So an
 elastic comparison outside tolerance passes only if it is truncation-explained:
 with REFINED_MODAL_BASIS the modal root nearest the FE root is at most
 TRUNCATION_SHRINK of the original distance from it (eigenvalues in the complex
-plane). Measured on Fig. 7: the heavily damped (94 %) gimbal regressive root,
-whose damped frequency differs 3.5 % (1.031 vs 1.069 Hz at 30 kt; at that
-damping a 0.4-point damping change moves the damped frequency 3 %), comes to
-0.25 of its distance; the wing-beam damping beyond flutter (-1.574 vs -1.780 %
-at 200 kt) to 0.38; the ~930 Hz flap-torsion root (1.2 % apart) to 0.10.
+plane). Measured on Fig. 7 with 8/6/5 modes: the heavily damped (94 %) gimbal
+regressive root, whose damped frequency differs 3.5 % (1.031 vs 1.069 Hz at
+30 kt; at that damping a 0.4-point damping change moves the damped frequency
+3 %), comes to 0.40 of its distance; the wing-beam damping beyond flutter
+(-1.574 vs -1.780 % at 200 kt) to 0.48; the ~930 Hz flap-torsion root (1.2 %
+apart) to 0.10.
 """
 
 import cmath
@@ -48,27 +50,45 @@ REPRESENTATIVE = {
 }
 SUBCASES = {s.id: s for case in paper_cases() for s in case.subcases}
 
-REFINED_MODAL_BASIS = dict(flap_modes=10, lag_modes=8, torsion_modes=6)
-"""A modal basis rich enough that every root the parity suite compares is converged to well inside the
-tolerances (Fig. 7, 200 kt: wing-beam damping -1.574, -1.683, -1.701 % with 6, 19 and 24 modes, FE -1.780)."""
+REFINED_MODAL_BASIS = dict(flap_modes=8, lag_modes=6, torsion_modes=5)
+"""A modal basis three times the paper's, enough to show the direction of convergence on every root the parity
+suite compares (Fig. 7, 200 kt: wing-beam damping -1.574, -1.683, -1.701 % with 6, 19 and 24 modes, FE -1.780;
+24 modes cost twice as much for little more)."""
 
 TRUNCATION_SHRINK = 0.6
 """Largest ratio (refined distance / original distance to the FE root) that counts as truncation-explained.
-Refinement brought the Fig. 7 differences to 0.10-0.38 of their size; a difference that refinement does not
-cut by 40 % is not convergence toward the FE model and fails."""
+Refinement to 19 modes brought the Fig. 7 differences to 0.10-0.48 of their size (24 modes: 0.10-0.38); a
+difference that refinement does not cut by 40 % is not convergence toward the FE model and fails."""
+
+
+REPRESENTATIVE_SPEEDS_KT = {"fig07_elastic_rotor": (30.0, 60.0, 100.0, 150.0, 170.0, 180.0, 190.0, 200.0)}
+"""The default run's elastic sub-case at 8 of its 18 airspeeds (the full sweep is in the slow set): the ends,
+the regressive-lag crossing region and every speed around the wing-beam flutter crossing (180-190 kt), so the
+flutter verdict is formed on the same 10-kt grid; the FE sweep costs in proportion to its speeds (~140 s for
+all 18 on two loaded cores)."""
 
 
 def _params():
-    return [pytest.param(i, id=i, marks=() if i in REPRESENTATIVE else pytest.mark.slow) for i in SUBCASES]
+    return ([pytest.param(i, True, id=f"{i}-representative") for i in sorted(REPRESENTATIVE)]
+            + [pytest.param(i, False, id=i, marks=pytest.mark.slow) for i in SUBCASES])
+
+
+def _at_speeds(subcase, speeds_kt):
+    operating = dataclasses.replace(subcase.model.operating, speeds_kt=tuple(speeds_kt))
+    return dataclasses.replace(subcase, model=dataclasses.replace(subcase.model, operating=operating))
 
 
 def test_representative_subset_names_real_subcases():
     assert REPRESENTATIVE <= set(SUBCASES)
+    for subcase_id, speeds in REPRESENTATIVE_SPEEDS_KT.items():
+        assert set(speeds) <= set(SUBCASES[subcase_id].model.operating.speeds_kt), subcase_id
 
 
-@pytest.mark.parametrize("subcase_id", _params())
-def test_solvers_agree(subcase_id, parity_cache, parity_executor):
+@pytest.mark.parametrize("subcase_id,representative", _params())
+def test_solvers_agree(subcase_id, representative, parity_cache, parity_executor):
     subcase = SUBCASES[subcase_id]
+    if representative and subcase_id in REPRESENTATIVE_SPEEDS_KT:
+        subcase = _at_speeds(subcase, REPRESENTATIVE_SPEEDS_KT[subcase_id])
     outcomes = run(plan([subcase], ["modal", "fem"]), executor=parity_executor, cache=parity_cache, progress=False)
     crashed = [f"{o.solver}: {o.reason}" for o in outcomes if o.status == FAILED]
     assert not crashed, "solver failed: " + "; ".join(crashed)

@@ -304,6 +304,8 @@ def test_march_from_a_perturbed_start_reaches_the_same_trim(steps):
     assert trim.periodicity_residual < sc.numerics.fem.periodicity_tolerance
 
 
+@pytest.mark.slow   # ~50 s on two loaded cores (the monodromy matrix over one revolution); solver_modal's
+#                     Floquet test holds the same property in the default run
 def test_floquet_matches_constant_coefficient_in_axial_flow():
     sc = subcase(FIG3, speeds=[100.0], fem=dict(floquet=True))
     _, result = _eigenvalues(sc)

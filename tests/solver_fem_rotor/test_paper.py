@@ -105,6 +105,7 @@ def test_fig6_wing_beam_mode_goes_unstable(tools, accounting):
         assert all(fo > fb for (_, fo, _, _), (_, fb, _, _) in zip(other, track)), name
 
 
+@pytest.mark.slow   # two trims and stabilities per inflow model (~35 s on two loaded cores)
 def test_inflow_model_hardly_matters_in_high_speed_axial_flight(tools):
     # paper: RCAS ran with and without induced velocity (CAMRAD II with uniform inflow) and "the results
     # are essentially identical". Read as: pylon-mode damping within 0.1 % critical and frequency within

@@ -141,19 +141,19 @@ def _oscillator_march(mass, stiffness, h, rho, steps, q0=1.0):
 def test_integrator_conserves_energy_without_dissipation():
     # docs/design.md ladder 1: rho_infinity = 1 is the trapezoidal rule, which conserves the energy of a
     # linear undamped oscillator exactly; only the Newton tolerance (1e-14) and rounding remain.
-    # 400 steps = 16 periods (omega = 5 rad/s): the property is per step, so drift would show long before
+    # 200 steps = 8 periods (omega = 5 rad/s): the property is per step, so drift would show long before
     mass, stiffness = 2.0, 50.0
-    history = _oscillator_march(mass, stiffness, h=0.05, rho=1.0, steps=400)
+    history = _oscillator_march(mass, stiffness, h=0.05, rho=1.0, steps=200)
     energy = [0.5 * mass * s.v[0] ** 2 + 0.5 * stiffness * s.q[0] ** 2 for s in history]
     assert max(abs(e - energy[0]) for e in energy) <= 1e-10 * energy[0]
 
 
 def test_integrator_dissipates_at_rho_infinity_for_unresolved_frequencies():
     # For omega h -> infinity the generalized-alpha amplification matrix has spectral radius rho_inf,
-    # as a repeated eigenvalue (a Jordan block), so the state norm decays like n rho^n: over steps 200 to
-    # 400 the factor (400/200) is divided out. At omega h = 1e4 the finite-frequency correction is ~1e-4;
+    # as a repeated eigenvalue (a Jordan block), so the state norm decays like n rho^n: over steps 100 to
+    # 200 the factor (200/100) is divided out. At omega h = 1e4 the finite-frequency correction is ~1e-4;
     # 1e-3 allows for it.
-    history = _oscillator_march(1.0, 1.0e8, h=1.0, rho=0.8, steps=400)
+    history = _oscillator_march(1.0, 1.0e8, h=1.0, rho=0.8, steps=200)
     norms = [math.hypot(s.q[0] * 1e4, s.v[0]) for s in history]
-    rate = (norms[400] / norms[200] / 2.0) ** (1.0 / 200)
+    rate = (norms[200] / norms[100] / 2.0) ** (1.0 / 100)
     assert rate == pytest.approx(0.8, abs=1e-3)
