@@ -80,10 +80,23 @@ class _Scatter:
         ).tocsr()
 
 
+def _unperturbed(block, element_index, with_rates):
+    """The block's unperturbed inertial kinematics of all its elements (element_index = arange), computed once
+    per block and kind (with or without rates) and shared by every term, tangent and constraint of the group."""
+    cache = block.__dict__.setdefault("_unperturbed_kinematics", {})
+    if with_rates not in cache:
+        cache[with_rates] = block.to_inertial(element_index, with_rates=with_rates)
+    return cache[with_rates]
+
+
 def _term_in_frame(block, term):
-    """The term as a function of frame-relative perturbations, returning frame-coordinate forces."""
-    def evaluate_term(dq, dv, da, element_index):
-        kinematics = block.to_inertial(element_index, dq, dv, da, with_rates=term.uses_rates)
+    """The term as a function of frame-relative perturbations, returning frame-coordinate forces (dq, dv, da
+    None and element_index all elements: the unperturbed kinematics, shared)."""
+    def evaluate_term(dq, dv, da, element_index, unperturbed=False):
+        if unperturbed:
+            kinematics = _unperturbed(block, element_index, term.uses_rates)
+        else:
+            kinematics = block.to_inertial(element_index, dq, dv, da, with_rates=term.uses_rates)
         return block.to_frame(element_index, term.function(kinematics, element_index))
 
     return evaluate_term
@@ -97,20 +110,20 @@ def _add_force_terms(scatter, group, block, dofs, steps, tangents, kinds_wanted=
     all_elements = np.arange(n_elements)
     for term in group.terms:
         evaluate_term = _term_in_frame(block, term)
-        scatter.add_vector(dofs, evaluate_term(None, None, None, all_elements).real)
+        scatter.add_vector(dofs, evaluate_term(None, None, None, all_elements, unperturbed=True).real)
         if not tangents:
             continue
         kinds = ("stiffness",)
         if term.uses_rates:
             kinds = TANGENT_KINDS if term.uses_rate_derivatives else TANGENT_KINDS[:2]
         if term.frame_tangents is not None:
-            exact = term.frame_tangents(block.to_inertial(all_elements, with_rates=True), all_elements)
+            exact = term.frame_tangents(_unperturbed(block, all_elements, True), all_elements)
             for kind, matrix in exact.items():
                 if kind in kinds_wanted:
                     scatter.add_matrix(kind, dofs, dofs, matrix)
             continue
         if term.tangent is not None:
-            exact = term.tangent(block.to_inertial(all_elements, with_rates=False), all_elements)
+            exact = term.tangent(_unperturbed(block, all_elements, False), all_elements)
             scatter.add_matrix("stiffness", dofs, dofs, block.matrix_to_frame(all_elements, exact))
             kinds = kinds[1:]
         kinds = [kind for kind in kinds if kind in kinds_wanted]
@@ -133,7 +146,9 @@ def _group_constraint_jacobian(group, block, dq, element_index):
     if closed_form is not None:
         if group.scalar_ids.shape[1]:
             raise ValueError("closed-form constraint derivatives are for node-only groups")
-        inertial = closed_form(block.to_inertial(element_index, dq, with_rates=False), element_index)
+        kinematics = (_unperturbed(block, element_index, False) if dq is None
+                      else block.to_inertial(element_index, dq, with_rates=False))
+        inertial = closed_form(kinematics, element_index)
         per_node = inertial.reshape(inertial.shape[0], n_per, -1, 3)
         frames = np.repeat(block.frame_orientations[element_index], 2, axis=1)   # translation, rotation blocks
         return np.einsum("bcki,bkij->bckj", per_node, frames).reshape(inertial.shape)
@@ -160,7 +175,7 @@ def _add_constraints(scatter, constraint_scatter, constraint_values, group, bloc
     all_elements = np.arange(n_elements)
     rows = first_row + np.arange(n_elements * n_per).reshape(n_elements, n_per)
     multipliers = multipliers.reshape(n_elements, n_per)
-    kinematics = block.to_inertial(all_elements, with_rates=False)
+    kinematics = _unperturbed(block, all_elements, False)
     constraint_values[rows.ravel()] = group.constraint(kinematics, all_elements).real.ravel()
     jacobian_g = _group_constraint_jacobian(group, block, None, all_elements).real
     constraint_scatter.add_matrix("G", rows, dofs, jacobian_g)

@@ -199,7 +199,7 @@ class BeamElements:
         self._reference_strain = np.zeros((n_elements, 6 * len(_STIFFNESS_POINTS)))
         self._reference_strain = self._strain(positions, rotations, np.arange(n_elements))
         self._elastic = StrainEnergy(self._strain, self._quadrature_stiffness(), linear_in_positions=True,
-                                     jacobian=self._strain_jacobian)
+                                     jacobian=self._strain_jacobian, strain_and_jacobian=self._strain_and_jacobian)
         self.terms = [self._elastic.as_term(),
                       ForceTerm(self._inertial_forces, True, True, frame_tangents=self._inertia_tangents)]
 
@@ -269,9 +269,13 @@ class BeamElements:
         return strain - self._reference_strain[element_index]
 
     def _strain_jacobian(self, positions, rotations, element_index, time_s=0.0):
-        """B = d(strain)/dq (batch, 6 * n_points, 18) in closed form: q the element's node translations and
-        spatial rotation increments (the fe convention), complex-analytic (so its own complex step gives the
-        geometric stiffness exactly).
+        """B = d(strain)/dq (see _strain_and_jacobian)."""
+        return self._strain_and_jacobian(positions, rotations, element_index, time_s)[1]
+
+    def _strain_and_jacobian(self, positions, rotations, element_index, time_s=0.0):
+        """(strain as _strain gives it, B = d(strain)/dq (batch, 6 * n_points, 18)) sharing one rotation field;
+        B in closed form: q the element's node translations and spatial rotation increments (the fe
+        convention), complex-analytic (so its own complex step gives the geometric stiffness exactly).
 
         With psi_a = log(R_r^T R_a) and w_a = R_r^T (dtheta_a - dtheta_r), dpsi_a = J_l(psi_a)^-1 w_a; the
         section's material rotation increment is Lambda^T dtheta_r + J_r(psi) dpsi, so
@@ -319,7 +323,9 @@ class BeamElements:
         b[:, :, 0, :, :, 0] = np.moveaxis(d_gamma_x, 2, 3)
         b[:, :, 0, :, :, 1] = np.moveaxis(d_gamma_theta, 2, 3)
         b[:, :, 1, :, :, 1] = np.moveaxis(d_kappa_theta, 2, 3)
-        return b.reshape(batch, 6 * n_points, 18)
+        curvature = np.einsum("bgij,bgj->bgi", jacobian, psi_prime)
+        strain = np.concatenate([gamma, curvature], axis=-1).reshape(batch, -1) - self._reference_strain[element_index]
+        return strain, b.reshape(batch, 6 * n_points, 18)
 
     # ----- inertia ------------------------------------------------------
     def _mass_properties(self, element_index):

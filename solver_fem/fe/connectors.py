@@ -89,7 +89,8 @@ class Connectors:
 
         self.constraints_per_element = int(self.rigid.sum())
         self._elastic = StrainEnergy(self._relative_motion, self.stiffness[:, :, None] * np.eye(6),
-                                     linear_in_positions=True, jacobian=self._relative_motion_jacobian)
+                                     linear_in_positions=True, jacobian=self._relative_motion_jacobian,
+                                     strain_and_jacobian=self._relative_motion_and_jacobian)
         # an all-rigid connector has no elastic energy: its loads are its constraints' alone
         self.terms = [self._elastic.as_term()] if np.any(self.stiffness) else []
         if np.any(self.damping):
@@ -109,7 +110,11 @@ class Connectors:
         return np.concatenate([gap, turn], axis=-1)
 
     def _relative_motion_jacobian(self, positions, rotations, element_index, time_s=0.0):
-        """d(d, psi)/dq (batch, 6, 12) in closed form (complex-analytic), q = (dx_a, dtheta_a, dx_b, dtheta_b)
+        """d(d, psi)/dq (see _relative_motion_and_jacobian)."""
+        return self._relative_motion_and_jacobian(positions, rotations, element_index, time_s)[1]
+
+    def _relative_motion_and_jacobian(self, positions, rotations, element_index, time_s=0.0):
+        """((d, psi) as _relative_motion gives them, d(d, psi)/dq) (batch, 6, 12) in closed form (complex-analytic), q = (dx_a, dtheta_a, dx_b, dtheta_b)
         spatial increments: with g = p_b - p_a, rho = R offset and dp = dx + dtheta x rho,
         dd = E_a^T (dp_b - dp_a) + E_a^T skew(g) dtheta_a and dpsi = J_l(psi)^-1 D E_a^T (dtheta_b - dtheta_a)
         (D the drive's turn, a left factor of E_a^T E_b)."""
@@ -135,7 +140,8 @@ class Connectors:
         out[:, :3, 9:12] = -triad_a_t @ skew(arm_b)
         out[:, 3:, 3:6] = -turn
         out[:, 3:, 9:12] = turn
-        return out
+        gap_a = np.einsum("bij,bj->bi", triad_a_t, gap) - self.reference_gap[element_index]
+        return np.concatenate([gap_a, psi], axis=-1), out
 
     def constraint_derivative(self, kinematics, element_index):
         """d(rigid components)/dq in closed form (batch, n_rigid, 12), q the inertial increments."""

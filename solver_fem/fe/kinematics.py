@@ -84,8 +84,9 @@ class FrameBlock:
     @staticmethod
     def frame_data(model, time_s):
         """(orientations, angular velocities, origins) of all the model's frames at time_s, stacked."""
-        return (np.stack([f.orientation(time_s) for f in model.frames]),
-                np.stack([np.asarray(f.angular_velocity_rad_per_s, float) for f in model.frames]),
+        omegas = np.stack([np.asarray(f.angular_velocity_rad_per_s, float) for f in model.frames])
+        # Frame.orientation for every frame in one call
+        return (exp_map(time_s * omegas) @ np.stack([f.orientation_at_t0 for f in model.frames]), omegas,
                 np.stack([np.asarray(f.origin, float) for f in model.frames]))
 
     @classmethod

@@ -56,11 +56,21 @@ class StrainEnergy:
     step of B^T sigma itself (exact, instead of a central difference).
     """
 
-    def __init__(self, strain, stiffness, linear_in_positions=False, jacobian=None):
+    def __init__(self, strain, stiffness, linear_in_positions=False, jacobian=None, strain_and_jacobian=None):
         self.strain = strain
         self.stiffness = np.asarray(stiffness, float)
         self.linear_in_positions = linear_in_positions
         self.closed_form_jacobian = jacobian
+        self.strain_and_jacobian = strain_and_jacobian
+
+    def _strain_and_jacobian(self, positions, rotations, element_index, time_s):
+        """(s, B) at real configurations: from the element's fused closed form when it has one (the strain and
+        its Jacobian share the rotation field, one evaluation instead of two), else separately."""
+        if self.strain_and_jacobian is not None:
+            s, b = self.strain_and_jacobian(positions, rotations, element_index, time_s)
+            return s.real, b
+        s = self.strain(positions, rotations, element_index, time_s).real
+        return s, self._jacobian(positions, rotations, element_index, time_s)
 
     def energy(self, kinematics, element_index):
         s = self.strain(kinematics.positions, kinematics.rotations, element_index, kinematics.time_s).real
@@ -73,17 +83,16 @@ class StrainEnergy:
 
     def force(self, kinematics, element_index):
         positions, rotations, time_s = kinematics.positions.real, kinematics.rotations.real, kinematics.time_s
-        s = self.strain(positions, rotations, element_index, time_s).real
-        b = self._jacobian(positions, rotations, element_index, time_s)
-        return np.einsum("bsi,bst,bt->bi", b, self.stiffness[element_index], s)
+        s, b = self._strain_and_jacobian(positions, rotations, element_index, time_s)
+        stress = np.einsum("bst,bt->bs", self.stiffness[element_index], s)
+        return np.einsum("bsi,bs->bi", b, stress)
 
     def tangent(self, kinematics, element_index):
         positions, rotations, time_s = kinematics.positions.real, kinematics.rotations.real, kinematics.time_s
         batch, n_nodes = positions.shape[:2]
         n_dirs = 6 * n_nodes
         stiffness = self.stiffness[element_index]
-        s = self.strain(positions, rotations, element_index, time_s).real
-        b = self._jacobian(positions, rotations, element_index, time_s)
+        s, b = self._strain_and_jacobian(positions, rotations, element_index, time_s)
         material = np.einsum("bsi,bst,btj->bij", b, stiffness, b)
         stress = np.einsum("bst,bt->bs", stiffness, s)
 
