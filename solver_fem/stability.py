@@ -161,29 +161,55 @@ def _only_time_differs(rotor: FeRotor, state: fe.State, other: fe.State) -> bool
             and np.abs(state.scalars - other.scalars).max(initial=0.0) < SAME_STATE_TOLERANCE)
 
 
-def _rotor_damping_terms(rotor: FeRotor, state: fe.State, damping_z: np.ndarray):
-    """(C, K) contributions of the rotor damping in z: T_r C_r T_r^T and T_r C_r T_r'^T, with T_r the gimbal's
-    rotation into shaft axes (identity on the blade coordinates), placed after the airframe coordinates."""
+def _reduced_from_reference(matrix, reference_matrix, blade_block, blade_basis, lead_basis, extra):
+    """B^T (X B) (+ B^T extra in the lead columns) for B = [lead_basis, blade_basis] from the reference
+    station's blade block T_b^T X_ref T_b: the blade block is that plus T_b^T (X - X_ref) T_b, the lead rows
+    and columns B^T X L and L^T X T_b computed here (dense, lead_basis (n, l), blade_basis sparse)."""
+    lead = lead_basis.shape[1]
+    n_z = lead + blade_basis.shape[1]
+    out = np.empty((n_z, n_z))
+    change = sp.csr_matrix(matrix - reference_matrix)
+    change.eliminate_zeros()
+    out[lead:, lead:] = blade_block + (blade_basis.T @ (change @ blade_basis)).toarray()
+    column = matrix @ lead_basis                                        # X L
+    if extra is not None:
+        column = column + extra
+    out[:lead, :lead] = lead_basis.T @ column
+    out[lead:, :lead] = blade_basis.T @ column
+    out[:lead, lead:] = (blade_basis.T @ (matrix.T @ lead_basis)).T     # L^T X T_b
+    return out
+
+
+def _add_rotor_damping(rotor: FeRotor, state: fe.State, damping_z: np.ndarray, cz: np.ndarray, kz: np.ndarray):
+    """cz, kz += the rotor damping in z, in place, on the rotor coordinates after the airframe's: T_r C_r T_r^T
+    and T_r C_r T_r'^T, with T_r the gimbal's rotation into shaft axes (identity on the blade coordinates), so
+    only the gimbal rows and columns differ from C_r and the rest is added without copies."""
     psi = rotor.rotation * rotor.omega_rad_per_s * state.time_s
     c, s_ = math.cos(psi), math.sin(psi)
     turn = np.array([[c, -s_], [s_, c]])
     turn_rate = rotor.rotation * rotor.omega_rad_per_s * np.array([[-s_, -c], [c, -s_]])
-    left = damping_z.copy()
-    left[:2] = turn @ damping_z[:2]                      # T_r C_r
-    damping = left.copy()
-    damping[:, :2] = left[:, :2] @ turn.T                # T_r C_r T_r^T
-    stiffness = np.zeros_like(damping_z)
-    stiffness[:, :2] = left[:, :2] @ turn_rate.T         # T_r C_r T_r'^T (T_r' is zero off the gimbal block)
-    return damping, stiffness
+    r = slice(rotor.n_airframe, rotor.n_airframe + damping_z.shape[0])
+    left_lead = damping_z[:, :2].copy()
+    left_lead[:2] = turn @ damping_z[:2, :2]                            # (T_r C_r)[:, :2]
+    c_block, k_block = cz[r, r], kz[r, r]                               # views
+    c_block[:2, 2:] += turn @ damping_z[:2, 2:]                         # T_r C_r T_r^T: gimbal rows ...
+    c_block[2:, 2:] += damping_z[2:, 2:]
+    c_block[:, :2] += left_lead @ turn.T                                # ... and columns
+    k_block[:, :2] += left_lead @ turn_rate.T                           # T_r C_r T_r'^T
 
 
 @dataclass
 class StationReference:
     """What the first station leaves for the others when they differ from it only in time: its constraint
-    system (the time-invariant rows) and the blade columns of its T (sparse; time-invariant too)."""
+    system (the time-invariant rows), the blade columns of its T (sparse; time-invariant too), its rate
+    transport terms, its tangents with them (mass, damping, stiffness) and their blade-blade blocks in z
+    (T_b^T X T_b: T' and T'' have no blade columns, so these are the blade blocks of M_z, C_z, K_z)."""
 
     system: ConstraintSystem
     blade_basis: sp.csc_matrix
+    rate_transport: tuple = None
+    tangents: tuple = None
+    blade_blocks: tuple = None
 
 
 def reduced_matrices(rotor: FeRotor, state: fe.State, damping_z=None, evaluation=None,
@@ -200,7 +226,11 @@ def reduced_matrices(rotor: FeRotor, state: fe.State, damping_z=None, evaluation
     ev = Tangents.assembled(rotor, state) if evaluation is None else evaluation
     mass, damp, stiff = ev.mass, ev.damping, ev.stiffness
     m = rotor.model
-    w, a = _rate_transport(m, state)
+    moved = reference is not None and reference.tangents is not None and _at_rest(rotor, state)
+    # at a station that differs from the reference one only in time, its rate transport terms too (rates
+    # below the march's noise, like the element tangents kept from there: fe's -skew(omega) terms of rates
+    # ~1e-9 Omega)
+    w, a = reference.rate_transport if moved else _rate_transport(m, state)
     stiff = stiff + damp @ w + mass @ a
     damp = damp + mass @ w
     dt = TIME_STEP_FRACTION / rotor.omega_rad_per_s
@@ -236,14 +266,27 @@ def reduced_matrices(rotor: FeRotor, state: fe.State, damping_z=None, evaluation
         return sp.hstack([sp.csc_matrix(block), sp.csc_matrix((block.shape[0], n_z - lead))], format="csc")
 
     rate, acceleration = padded(rate_lead), padded(acceleration_lead)
-    mz = (basis.T @ (mass @ basis)).toarray()
-    cz = (basis.T @ (damp @ basis + 2 * (mass @ rate))).toarray()
-    kz = (basis.T @ (stiff @ basis + damp @ rate + mass @ acceleration)).toarray()
+    if moved:
+        # only the lead (airframe and gimbal) columns of T, T', T'' and the driven joints' tangents differ
+        # from the reference station: its blade blocks plus T_b^T (X - X_ref) T_b (X - X_ref: the driven
+        # joints' DOFs alone), the lead rows and columns anew
+        lead_now = basis[:, :lead].toarray()
+        tb = reference.blade_basis
+        matrices = (mass, damp, stiff)
+        extras = (None, 2 * (mass @ rate_lead), damp @ rate_lead + mass @ acceleration_lead)
+        mz, cz, kz = (_reduced_from_reference(x, x_ref, block, tb, lead_now, extra)
+                      for x, x_ref, block, extra in zip(matrices, reference.tangents, reference.blade_blocks,
+                                                         extras))
+    else:
+        mz = (basis.T @ (mass @ basis)).toarray()
+        cz = (basis.T @ (damp @ basis + 2 * (mass @ rate))).toarray()
+        kz = (basis.T @ (stiff @ basis + damp @ rate + mass @ acceleration)).toarray()
+        if reference is not None and reference.tangents is None and _at_rest(rotor, state):
+            reference.rate_transport = (w, a)
+            reference.tangents = (mass, damp, stiff)
+            reference.blade_blocks = tuple(x[lead:, lead:].copy() for x in (mz, cz, kz))
     if damping_z is not None:
-        c_r, k_r = _rotor_damping_terms(rotor, state, damping_z)
-        r = slice(rotor.n_airframe, rotor.n_airframe + damping_z.shape[0])
-        cz[r, r] += c_r
-        kz[r, r] += k_r
+        _add_rotor_damping(rotor, state, damping_z, cz, kz)
     if basis_rate:
         return mz, cz, kz, basis, reference, rate
     return mz, cz, kz, basis, reference
