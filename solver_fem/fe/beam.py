@@ -247,11 +247,26 @@ class BeamElements:
         return rotations @ self._section_offsets[np.asarray(element_index)]
 
     def _rotation_field(self, rotations, shape):
-        """Reference triad, nodal local rotation vectors, and psi at quadrature points."""
-        reference = rotations[:, 1]
-        # The middle node is the reference: its local rotation is zero.
-        ends = log_map(np.swapaxes(reference, -1, -2)[:, None] @ rotations[:, ::2])
-        local = np.stack([ends[:, 0], np.zeros_like(ends[:, 0]), ends[:, 1]], axis=1)
+        """Reference triad, nodal local rotation vectors, and psi at quadrature points.
+
+        The nodal part depends on the section triads alone: the last real one is remembered, so the
+        stiffness, the inertia and a lifting line's sections at one configuration share it."""
+        real = not np.iscomplexobj(rotations)
+        remembered = self.__dict__.setdefault("_last_rotation_fields", {})      # by batch shape
+        last = remembered.get(rotations.shape) if real else None
+        if last is not None and np.array_equal(last[0], rotations):
+            reference, local = last[1], last[2]
+        else:
+            if real:
+                rotations = rotations.copy()
+            reference = rotations[:, 1]
+            # The middle node is the reference: its local rotation is zero.
+            ends = log_map(np.swapaxes(reference, -1, -2)[:, None] @ rotations[:, ::2])
+            local = np.stack([ends[:, 0], np.zeros_like(ends[:, 0]), ends[:, 1]], axis=1)
+            if real:
+                if len(remembered) > 4:
+                    remembered.clear()
+                remembered[rotations.shape] = (rotations, reference, local)
         return reference, local, np.einsum("ga,bai->bgi", shape, local)
 
     def _strain(self, positions, rotations, element_index, time_s=0.0):

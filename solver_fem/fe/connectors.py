@@ -90,7 +90,8 @@ class Connectors:
         self.constraints_per_element = int(self.rigid.sum())
         self._elastic = StrainEnergy(self._relative_motion, self.stiffness[:, :, None] * np.eye(6),
                                      linear_in_positions=True, jacobian=self._relative_motion_jacobian,
-                                     strain_and_jacobian=self._relative_motion_and_jacobian)
+                                     strain_and_jacobian=self._motion_and_jacobian)
+        self._last = None
         # an all-rigid connector has no elastic energy: its loads are its constraints' alone
         self.terms = [self._elastic.as_term()] if np.any(self.stiffness) else []
         if np.any(self.damping):
@@ -114,7 +115,8 @@ class Connectors:
         return self._relative_motion_and_jacobian(positions, rotations, element_index, time_s)[1]
 
     def _relative_motion_and_jacobian(self, positions, rotations, element_index, time_s=0.0):
-        """((d, psi) as _relative_motion gives them, d(d, psi)/dq) (batch, 6, 12) in closed form (complex-analytic), q = (dx_a, dtheta_a, dx_b, dtheta_b)
+        """((d, psi) as _relative_motion gives them, d(d, psi)/dq (batch, 6, 12)) in closed form (complex-analytic),
+        q = (dx_a, dtheta_a, dx_b, dtheta_b)
         spatial increments: with g = p_b - p_a, rho = R offset and dp = dx + dtheta x rho,
         dd = E_a^T (dp_b - dp_a) + E_a^T skew(g) dtheta_a and dpsi = J_l(psi)^-1 D E_a^T (dtheta_b - dtheta_a)
         (D the drive's turn, a left factor of E_a^T E_b)."""
@@ -143,10 +145,24 @@ class Connectors:
         gap_a = np.einsum("bij,bj->bi", triad_a_t, gap) - self.reference_gap[element_index]
         return np.concatenate([gap_a, psi], axis=-1), out
 
+    def _motion_and_jacobian(self, positions, rotations, element_index, time_s=0.0):
+        """_relative_motion_and_jacobian, remembered for the last real configuration: one evaluation of a
+        connector group asks for it three times at the same configuration (elastic force, constraint values,
+        constraint Jacobian); a repeat with equal inputs returns the same arrays (read-only use)."""
+        real = not (np.iscomplexobj(positions) or np.iscomplexobj(rotations))
+        last = self._last
+        if (real and last is not None and last[3] == time_s and np.array_equal(last[2], element_index)
+                and np.array_equal(last[0], positions) and np.array_equal(last[1], rotations)):
+            return last[4]
+        result = self._relative_motion_and_jacobian(positions, rotations, element_index, time_s)
+        if real:
+            self._last = (positions.copy(), rotations.copy(), np.array(element_index, copy=True), time_s, result)
+        return result
+
     def constraint_derivative(self, kinematics, element_index):
         """d(rigid components)/dq in closed form (batch, n_rigid, 12), q the inertial increments."""
-        return self._relative_motion_jacobian(kinematics.positions, kinematics.rotations, element_index,
-                                              kinematics.time_s)[:, self.rigid]
+        return self._motion_and_jacobian(kinematics.positions, kinematics.rotations, element_index,
+                                         kinematics.time_s)[1][:, self.rigid]
 
     def _damping_forces(self, kinematics, element_index):
         # Component rates s' = B (V, W) from the inertial velocities; a rigid
@@ -159,8 +175,11 @@ class Connectors:
 
     def constraint(self, kinematics, element_index):
         """Rigid components of the relative motion, (batch, constraints_per_element)."""
-        return self._relative_motion(kinematics.positions, kinematics.rotations, element_index,
-                                     kinematics.time_s)[:, self.rigid]
+        if np.iscomplexobj(kinematics.positions) or np.iscomplexobj(kinematics.rotations):
+            return self._relative_motion(kinematics.positions, kinematics.rotations, element_index,
+                                         kinematics.time_s)[:, self.rigid]
+        return self._motion_and_jacobian(kinematics.positions, kinematics.rotations, element_index,
+                                         kinematics.time_s)[0][:, self.rigid]
 
     def strain_energy(self, kinematics, element_index):
         return self._elastic.energy(kinematics, element_index)

@@ -102,6 +102,7 @@ def integrate(model, state, time_step_s, n_steps, scheme=GeneralizedAlpha(1.0),
     h = time_step_s
     a_m, a_f, gamma, beta = scheme.alpha_m, scheme.alpha_f, scheme.gamma, scheme.beta
     free = model.free_dofs
+    fixed = np.setdiff1d(np.arange(model.n_dofs), free)
     current = state.copy()
     algorithmic = current.accelerations.copy()
     statistics = StepStatistics([], 0)
@@ -118,7 +119,7 @@ def integrate(model, state, time_step_s, n_steps, scheme=GeneralizedAlpha(1.0),
         # Predictor: rate derivatives unchanged over the step.
         a_pred = (a_f * vdot_n + (1.0 - a_f) * vdot_n - a_m * a_n) / (1.0 - a_m)
         u = h * v_n + h * h * (0.5 - beta) * a_n + h * h * beta * a_pred
-        u[np.setdiff1d(np.arange(model.n_dofs), free)] = 0.0
+        u[fixed] = 0.0
         multipliers = current.multipliers.copy()
         previous_size, slow = np.inf, False
         for iteration in range(1, settings.max_iterations + 1):
