@@ -207,13 +207,24 @@ def for_subcase(outcome: Outcome, subcase: SubCase) -> Outcome:
     return dataclasses.replace(outcome, subcase_id=subcase.id, result=result, reason=reason)
 
 
+def progress_line(finished: int, total: int, outcome: Outcome, serves: int = 1) -> str:
+    """The line a non-terminal run prints when a task finishes: count, sub-case, solver, status, wall time, and
+    the reason's first 100 characters for anything but ok (the full reason is in runs.csv)."""
+    reason = f": {outcome.reason[:100]}" if outcome.reason and outcome.status != OK else ""
+    shared = f" (serves {serves} sub-cases)" if serves > 1 else ""
+    return (f"whirlpair: [{finished}/{total}] {outcome.subcase_id} {outcome.solver} {outcome.status}{reason} "
+            f"({outcome.wall_time_s:.1f} s){shared}")
+
+
 def run(tasks: Sequence[Task], executor: Executor | None = None, workers: int | None = None,
         cache: ResultCache = ResultCache(None), progress: bool | None = None) -> list[Outcome]:
     """Outcomes of ``tasks``, in task order. An executor passed in is used and left open; one made here is shut down.
 
-    Tasks with the same cache key run once. ``progress=None`` shows the bar only on a terminal and only when
-    more than one task has to run. Ctrl-C raises ``Interrupted`` once pending work is cancelled and running work
-    abandoned; what finished before it is in the cache.
+    Tasks with the same cache key run once. ``progress=None`` shows the bar on a terminal when more than one
+    task has to run, and otherwise (a log file, CI, a pipe: where a bar's carriage returns would be one
+    unreadable line) prints one line per finished task to stderr (``progress_line``); ``True`` forces the
+    bar, ``False`` silences both. Ctrl-C raises ``Interrupted`` once pending work is cancelled and running
+    work abandoned; what finished before it is in the cache.
     """
     outcomes: list[Outcome | None] = [None] * len(tasks)
     pending: dict[str, list[int]] = {}  # cache key -> the tasks it answers
@@ -232,7 +243,9 @@ def run(tasks: Sequence[Task], executor: Executor | None = None, workers: int | 
     if pending:
         own = executor is None
         pool = default_executor(workers) if own else executor
-        disable = (None if len(pending) > 1 else True) if progress is None else not progress
+        terminal = sys.stderr.isatty()
+        disable = (not (terminal and len(pending) > 1)) if progress is None else not progress
+        lines = progress is None and not terminal
         futures: dict[Future, str] = {}
         finished = 0
         try:
@@ -257,6 +270,9 @@ def run(tasks: Sequence[Task], executor: Executor | None = None, workers: int | 
                     finished += 1
                     bar.set_postfix_str(f"{outcome.subcase_id} {outcome.solver}", refresh=False)
                     bar.update()
+                    if lines:
+                        print(progress_line(finished, len(futures), outcome, len(pending[key])), file=sys.stderr,
+                              flush=True)
         except KeyboardInterrupt:
             if own:
                 abandon(pool, futures)

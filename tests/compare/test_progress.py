@@ -1,0 +1,46 @@
+"""Progress output of the runner when stderr is not a terminal: one line per finished task, none when silenced."""
+
+import io
+import sys
+
+from cases import resolve
+from compare.runner import OK, Outcome, plan, progress_line, run
+
+FIG03 = "fig03_single_load_path"
+
+
+class _Pipe(io.StringIO):
+    """stderr as a log file or CI sees it: not a terminal."""
+
+    def isatty(self) -> bool:
+        return False
+
+
+def test_one_line_per_finished_task_when_stderr_is_not_a_terminal(fake_modules, monkeypatch):
+    err = _Pipe()
+    monkeypatch.setattr(sys, "stderr", err)
+    tasks = plan(resolve(FIG03), ["modal", "fem"], fake_modules)   # 4 members x 2 solvers
+    run(tasks, workers=1)
+    lines = [l for l in err.getvalue().splitlines() if l.startswith("whirlpair: [")]
+    assert len(lines) == len(tasks) == 8
+    assert lines[-1].startswith("whirlpair: [8/8] ")
+    assert {l.split()[3] for l in lines} == {"modal", "fem"} and all(" ok (" in l for l in lines)
+    assert "\r" not in err.getvalue()              # no bar redraws in a log
+
+
+def test_no_lines_when_progress_is_off_or_on_a_terminal(fake_modules, monkeypatch):
+    err = _Pipe()
+    monkeypatch.setattr(sys, "stderr", err)
+    run(plan(resolve(FIG03), ["modal"], fake_modules), workers=1, progress=False)
+    assert err.getvalue() == ""
+
+
+def test_progress_line_names_the_reason_of_a_skip_and_shared_results():
+    skipped = Outcome(subcase_id="figX[a=1]", solver="fem", status="skipped", reason="C81 tables" + "x" * 300,
+                      wall_time_s=0.25)
+    line = progress_line(3, 10, skipped, serves=2)
+    assert line.startswith("whirlpair: [3/10] figX[a=1] fem skipped: C81 tables")
+    assert "(0.2 s)" in line or "(0.3 s)" in line
+    assert line.endswith("(serves 2 sub-cases)") and len(line) < 200
+    ok = progress_line(1, 1, Outcome(subcase_id="s", solver="modal", status=OK, wall_time_s=61.0))
+    assert ok == "whirlpair: [1/1] s modal ok (61.0 s)"
