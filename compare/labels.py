@@ -142,7 +142,9 @@ def characterize(shapes: np.ndarray, frequency_hz: np.ndarray, coordinates: tupl
 def unique_labels(characters: list[ModeCharacter]) -> list[str]:
     """One label per mode; modes sharing a label are numbered _2, _3, ...: an airframe mode's label goes to its
     purest carrier (decreasing participation), blade modes count up from the lowest frequency (the first,
-    second, ... elastic mode of that motion)."""
+    second, ... elastic mode of that motion), oscillating modes before real roots: a non-oscillating root
+    (0 Hz, heavily damped) whose largest share is the lag collective must not take 'lag_collective' from the
+    blade's lag mode (it did on the soft-inplane Fig. 13 members, where such roots carry lag_0)."""
     by_label: dict[str, list[int]] = defaultdict(list)
     for i, character in enumerate(characters):
         by_label[character.label].append(i)
@@ -151,7 +153,8 @@ def unique_labels(characters: list[ModeCharacter]) -> list[str]:
         if characters[indices[0]].airframe:
             ranked = sorted(indices, key=lambda i: -characters[i].participation)
         else:
-            ranked = sorted(indices, key=lambda i: (np.nan_to_num(characters[i].mean_frequency_hz, nan=np.inf),
+            ranked = sorted(indices, key=lambda i: (not characters[i].mean_frequency_hz > 0.0,
+                                                    np.nan_to_num(characters[i].mean_frequency_hz, nan=np.inf),
                                                     -characters[i].participation))
         for rank, i in enumerate(ranked):
             labels[i] = label if rank == 0 else f"{label}_{rank + 1}"
