@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -17,8 +17,9 @@ from .paper import PaperComparison, compare_to_paper, reference_for
 from .runner import HAS_RESULTS, dropped_reason
 from .store import RunTables, provenance
 from .tolerances import FAIL, NOT_APPLICABLE, PASS, Tolerances
+from .trends import load_trends, trend_table
 
-OUTPUT_TABLES = ("eigen", "trim", "flutter", "differences", "summary", "dropped")
+OUTPUT_TABLES = ("eigen", "trim", "flutter", "differences", "summary", "dropped", "trends")
 NOT_FOUND = "not_found"
 """Status of the followed mode in a solver that has results but no mode of that label."""
 
@@ -38,6 +39,8 @@ class Comparison:
     summary: pd.DataFrame
     dropped: pd.DataFrame
     """One row per (sub-case, solver, airspeed) asked for that has no roots: the run status and the reason."""
+    trends: pd.DataFrame = field(default_factory=pd.DataFrame)
+    """The paper's stated effects beside both solvers' values, with sign and size verdicts (compare.trends)."""
 
     def missing_verdicts(self, scope: str = "all") -> pd.DataFrame:
         """Summary rows where a verdict of the scope could not be formed: no parity verdict (a solver has no
@@ -93,11 +96,13 @@ def compare_run(tables: RunTables, tolerances: Tolerances = Tolerances()) -> Com
             difference += rows
             summary.append(_summary_row(case, analysis, runs, rows, paper, tolerances))
     eigen_parts = [e for e in eigen_parts if not e.empty]
+    eigen = pd.concat(eigen_parts, ignore_index=True, sort=False) if eigen_parts else pd.DataFrame()
+    flutter = pd.DataFrame(flutter_rows)
     return Comparison(
         cases=cases, analyses=analyses, runs=runs, tolerances=tolerances,
-        eigen=pd.concat(eigen_parts, ignore_index=True, sort=False) if eigen_parts else pd.DataFrame(),
-        trim=tables.trim, flutter=pd.DataFrame(flutter_rows), differences=pd.DataFrame(difference),
-        summary=pd.DataFrame(summary), dropped=dropped_speeds(runs, tables, subcases))
+        eigen=eigen, trim=tables.trim, flutter=flutter, differences=pd.DataFrame(difference),
+        summary=pd.DataFrame(summary), dropped=dropped_speeds(runs, tables, subcases),
+        trends=trend_table(load_trends(), flutter, eigen, runs))
 
 
 DROPPED_COLUMNS = ("subcase_id", "case_id", "solver", "speed_kt", "run_status", "reason")
