@@ -11,7 +11,8 @@ A trend compares a member sub-case with a baseline sub-case (possibly of another
 - ``peak_damping``: the mode's largest damping over the sweep.
 
 Sign verdict: our change has the paper's direction (``paper_sign``, or the sign of its numbers); ``not_stated``
-when the paper gives a size only. Size verdict: our change within the band of the paper's (a number), our
+when the paper gives a size only. Size verdict ``beyond_range`` when our member lies beyond the range and the
+paper's band reaches past that end. Size verdict: our change within the band of the paper's (a number), our
 member's status equal to the paper's (a categorical member), our member at least the paper's bound ('more
 than'), or, for 'did not change much', our change within the floor; ``not_stated`` when the paper gives a
 direction only. A solver that has not run a sub-case, or has no value there, gets that as its verdict, never a
@@ -39,9 +40,12 @@ from .tolerances import FAIL, NOT_APPLICABLE, PASS
 TRENDS_FILE = PAPER_DIR / "trends.toml"
 QUANTITIES = ("flutter_speed", "damping", "peak_damping", "frequency")
 MEMBER_STATUSES = (STABLE_THROUGHOUT, UNSTABLE_THROUGHOUT, "unstable_in_range")
-NOT_STATED, NOT_RUN, NO_VALUE = "not_stated", "not_run", "no_value"
+NOT_STATED, NOT_RUN, NO_VALUE, BEYOND_RANGE = "not_stated", "not_run", "no_value", "beyond_range"
 """Verdicts that are not a comparison: the paper states no sign (or no size); a solver did not run a sub-case
-(skipped, failed, or not asked for); it ran but has no value there (no such mode, no root at that speed)."""
+(skipped, failed, or not asked for); it ran but has no value there (no such mode, no root at that speed); our
+member is stable (unstable) over the whole range and the paper's number lies beyond that range's end, where
+ours may be too (e.g. the paper's 183 kt against ours stable to 200 kt from a 188.5 kt baseline: our change is
+at least 11.5 kt, the band 2-12 kt)."""
 
 SIZE_FRACTION = 0.5
 """Our change passes on size within this fraction of the paper's change (or the floor, whichever is larger).
@@ -202,6 +206,7 @@ class Value:
     below the range, '>' above it) and the flutter status; or missing, with the reason (state)."""
 
     number: float = math.nan
+    """The value; for a bound, the end of the range it lies beyond (NaN if unknown)."""
     bound: str = "="
     status: str = ""
     state: str = ""
@@ -258,9 +263,12 @@ def value(trend: Trend, subcase_id: str, solver: str, flutter: pd.DataFrame, eig
         status, speed = str(rows.iloc[0]["status"]), float(rows.iloc[0]["flutter_speed_kt"])
         if status == CROSSING:
             return Value(number=speed, status=status)
+        mine = eigen[(eigen["subcase_id"] == subcase_id) & (eigen["solver"] == solver)
+                     & (eigen["mode_label"] == label)] if not eigen.empty else eigen
+        speeds = mine["speed_kt"].astype(float) if not mine.empty else pd.Series([math.nan])
         if status in (UNSTABLE_THROUGHOUT, UNSTABLE_AT_START):
-            return Value(bound="<", status=status)
-        return Value(bound=">", status=status)
+            return Value(number=float(speeds.min()), bound="<", status=status)
+        return Value(number=float(speeds.max()), bound=">", status=status)
     rows = eigen[(eigen["subcase_id"] == subcase_id) & (eigen["solver"] == solver)
                  & (eigen["mode_label"] == label)] if not eigen.empty else eigen
     if rows.empty:
@@ -277,17 +285,30 @@ def value(trend: Trend, subcase_id: str, solver: str, flutter: pd.DataFrame, eig
 # --- verdicts ----------------------------------------------------------------------------------
 
 
-def _change(trend: Trend, base: Value, member: Value) -> tuple[float, str]:
-    """Our change (NaN unless both exact) and its sign ('+', '-', '0', '?' when both lie beyond one end)."""
+def _change(trend: Trend, base: Value, member: Value) -> tuple[float, str, tuple[float, float]]:
+    """Our change (NaN unless both exact), its sign ('+', '-', '0', '?' when both lie beyond one end) and the
+    interval it lies in (a point when both are exact; open-ended when one lies beyond the range)."""
     if base.bound == "=" and member.bound == "=":
         change = member.number - base.number
         if trend.relative:
             change = 100.0 * change / base.number if base.number else math.nan
-        return change, "+" if change > 0 else "-" if change < 0 else "0"
+        return change, "+" if change > 0 else "-" if change < 0 else "0", (change, change)
     low, high = base.ordinal, member.ordinal
     if low == high:
-        return math.nan, "?"
-    return math.nan, "+" if high > low else "-"
+        return math.nan, "?", (-math.inf, math.inf)
+    sign = "+" if high > low else "-"
+    interval = (-math.inf, math.inf)
+    if base.bound == "=" and member.bound == "<":
+        interval = (-math.inf, member.number - base.number)
+    elif base.bound == "=" and member.bound == ">":
+        interval = (member.number - base.number, math.inf)
+    elif member.bound == "=" and base.bound == "<":
+        interval = (member.number - base.number, math.inf)
+    elif member.bound == "=" and base.bound == ">":
+        interval = (-math.inf, member.number - base.number)
+    if any(math.isnan(v) for v in interval):  # the range's end is unknown: anywhere
+        interval = (-math.inf, math.inf)
+    return math.nan, sign, interval
 
 
 def _sign_verdict(trend: Trend, change: float, sign: str) -> str:
@@ -298,7 +319,7 @@ def _sign_verdict(trend: Trend, change: float, sign: str) -> str:
     return PASS if sign == trend.sign else FAIL
 
 
-def _size_verdict(trend: Trend, change: float, member: Value) -> str:
+def _size_verdict(trend: Trend, change: float, member: Value, interval: tuple[float, float] = (0.0, 0.0)) -> str:
     if trend.paper_member_status:
         if trend.paper_member_status == "unstable_in_range":
             ok = member.status in (CROSSING, UNSTABLE_THROUGHOUT, UNSTABLE_AT_START)
@@ -313,7 +334,10 @@ def _size_verdict(trend: Trend, change: float, member: Value) -> str:
     if paper is None:
         return NOT_STATED
     if not np.isfinite(change):
-        return FAIL  # the paper gives a number; ours is beyond the range (a categorical result)
+        # the paper gives a number, ours lies beyond the range: undecided if the band reaches past that end
+        low, high = interval
+        disjoint = high < paper - trend.size_band or low > paper + trend.size_band
+        return FAIL if disjoint else BEYOND_RANGE
     ours = change if trend.sign_stated else abs(change)
     return PASS if abs(ours - paper) <= trend.size_band else FAIL
 
@@ -325,14 +349,15 @@ def evaluate(trend: Trend, solver: str, flutter: pd.DataFrame, eigen: pd.DataFra
     candidates = []
     for member_id in trend.members:
         member = value(trend, member_id, solver, flutter, eigen, runs)
-        change, sign = _change(trend, base, member) if not (base.state or member.state) else (math.nan, "")
-        candidates.append((member_id, member, change, sign))
+        change, sign, interval = _change(trend, base, member) if not (base.state or member.state) \
+            else (math.nan, "", (-math.inf, math.inf))
+        candidates.append((member_id, member, change, sign, interval))
     ready = [c for c in candidates if not c[1].state]
     if len(trend.members) > 1 and ready and not base.state:
         # "the largest change over the members": the member whose change is largest in size
-        member_id, member, change, sign = max(ready, key=lambda c: abs(np.nan_to_num(c[2], nan=np.inf)))
+        member_id, member, change, sign, interval = max(ready, key=lambda c: abs(np.nan_to_num(c[2], nan=np.inf)))
     else:
-        member_id, member, change, sign = (candidates[0] if not ready else ready[0])
+        member_id, member, change, sign, interval = (candidates[0] if not ready else ready[0])
     missing = base if base.state else member if member.state else None
     if missing is not None:
         state = NOT_RUN if NOT_RUN in (base.state, member.state) else NO_VALUE
@@ -343,7 +368,7 @@ def evaluate(trend: Trend, solver: str, flutter: pd.DataFrame, eigen: pd.DataFra
     note = member_id.split("[")[-1].rstrip("]") if len(trend.members) > 1 else ""
     return {f"{solver}_baseline": base.text(unit), f"{solver}_member": member.text(unit),
             f"{solver}_change": change, f"{solver}_sign": _sign_verdict(trend, change, sign),
-            f"{solver}_size": _size_verdict(trend, change, member), f"{solver}_note": note}
+            f"{solver}_size": _size_verdict(trend, change, member, interval), f"{solver}_note": note}
 
 
 def size_rule(trend: Trend) -> str:

@@ -8,8 +8,8 @@ import pytest
 
 from cases.catalog import paper_cases
 from compare.tolerances import FAIL, PASS
-from compare.trends import (NO_VALUE, NOT_RUN, NOT_STATED, TRENDS_FILE, Trend, TrendError, load_trends,
-                            trend_table)
+from compare.trends import (BEYOND_RANGE, NO_VALUE, NOT_RUN, NOT_STATED, TRENDS_FILE, Trend, TrendError,
+                            load_trends, trend_table)
 
 BASE, PLUS, MINUS = "figT[p=1.0]", "figT[p=1.2]", "figT[p=0.8]"
 
@@ -85,10 +85,27 @@ def test_categorical_members_order_with_the_speeds():
     assert row["fem_sign"] == FAIL and row["fem_size"] == PASS    # no direction when both lie beyond the range
 
 
-def test_a_number_against_a_categorical_result_fails_on_size():
-    trend = _trend(paper_baseline=176, paper_member=68, members=(MINUS,))
-    row = _row(trend, _flutter([(BASE, "modal", "crossing", 176.0), (MINUS, "modal", "unstable_throughout", math.nan)]))
+def _range(subcase, solver, speeds=(30.0, 200.0)):
+    return [(subcase, solver, "wing_beam", v, 3.0, 0.01) for v in speeds]
+
+
+def test_a_number_against_a_result_beyond_the_range_fails_on_size_only_when_the_band_cannot_reach():
+    # paper 176 -> 120 kt (band -56 +/- 28); ours unstable from 30 kt on: change below 30 - 176 = -146: fail
+    trend = _trend(paper_baseline=176, paper_member=120, members=(MINUS,))
+    flutter = _flutter([(BASE, "modal", "crossing", 176.0), (MINUS, "modal", "unstable_throughout", math.nan)])
+    row = _row(trend, flutter, _eigen(_range(MINUS, "modal")))
     assert row["modal_sign"] == PASS and row["modal_size"] == FAIL
+    # paper 176 -> 68 kt (band -108 +/- 54 reaches -162): below -146 may be in it: undecided
+    row = _row(_trend(paper_baseline=176, paper_member=68, members=(MINUS,)), flutter, _eigen(_range(MINUS, "modal")))
+    assert row["modal_size"] == BEYOND_RANGE
+    # paper 176 -> 183 (band +7 +/- 5 = 2..12); ours stable to 200 kt from 188.5: change >= 11.5: undecided
+    rise = _trend(paper_baseline=176, paper_member=183)
+    flutter = _flutter([(BASE, "modal", "crossing", 188.5), (PLUS, "modal", "stable_throughout", math.nan),
+                        (BASE, "fem", "crossing", 180.0), (PLUS, "fem", "stable_throughout", math.nan)])
+    eigen = _eigen(_range(PLUS, "modal") + _range(PLUS, "fem"))
+    row = _row(rise, flutter, eigen)
+    assert row["modal_sign"] == PASS and row["modal_size"] == BEYOND_RANGE
+    assert row["fem_size"] == FAIL          # from 180 kt, stable to 200 kt is at least +20: past 12
 
 
 def test_damping_and_frequency_readings_from_the_eigen_table():
