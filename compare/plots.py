@@ -223,3 +223,147 @@ def fan_plot(analyses: list[SubcaseAnalysis], max_per_rev: float = 10.0) -> str:
     ordered = [s for s in LINESTYLE if s in solvers]
     ax.legend(handles=handles + _solver_legend(ordered), fontsize=7, frameon=False, loc="upper left")
     return to_png(figure)
+
+
+# --- the paper's Figs. 8 and 14, and span-wise mode shapes --------------------------------------------
+
+
+def rotor_wing_frequency_figure(analysis: SubcaseAnalysis, max_per_rev: float = 3.0):
+    """The paper's Fig. 8: frequencies of the rotor modes beside the wing/pylon modes vs airspeed, both solvers.
+
+    Every mode below max_per_rev that both solvers have (or the one present): airframe modes thick, rotor modes
+    thin; each named at the right end of its line; the 1/rev and 2/rev lines dotted, since the rotor modes'
+    fixed-frame frequencies sit at nu +/- n/rev. Each line's label is '<mode> <solver>'."""
+    figure, ax = plt.subplots(figsize=(9.5, 5.5))
+    rpm = analysis.subcase.model.operating.rotor_speed_rpm
+    ceiling = max_per_rev * rpm / 60.0
+    shown = [m for m in analysis.modes if len(m.track) == len(analysis.solvers) and _mean_frequency_hz(analysis, m) <= ceiling]
+    for i, mode in enumerate(shown):
+        colour = MODE_COLOURS[i % len(MODE_COLOURS)]
+        width = 2.2 if mode.character.airframe else 1.1
+        for solver in mode.track:
+            v, f, _ = analysis.series(mode, solver)
+            ax.plot(v, f, color=colour, linestyle=LINESTYLE[solver], linewidth=width, marker=MARKER[solver],
+                    markersize=2.5, label=f"{mode.label} {solver}")
+        v, f, _ = analysis.series(mode, next(iter(mode.track)))
+        if v.size:
+            ax.annotate(mode.label, (v[-1], f[-1]), xytext=(4, 0), textcoords="offset points", fontsize=7,
+                        color=colour, va="center")
+    speeds = np.asarray(analysis.subcase.model.operating.speeds_kt, float)
+    for n in (1, 2):
+        ax.axhline(n * rpm / 60.0, color="0.5", linestyle=":", linewidth=0.8)
+        ax.annotate(f"{n}/rev", (speeds.min(), n * rpm / 60.0), xytext=(0, 2), textcoords="offset points",
+                    fontsize=7, color="0.4")
+    ax.set_xlim(speeds.min() - 5, speeds.max() + 0.22 * (speeds.max() - speeds.min()))
+    ax.set_ylim(0.0, ceiling * 1.05)
+    ax.set_xlabel("airspeed (kt)")
+    ax.set_ylabel("frequency (Hz)")
+    ax.set_title(f"{analysis.subcase.id}: rotor and wing modes (the paper's Fig. 8); wing/pylon modes thick")
+    ax.grid(alpha=0.3)
+    ax.legend(handles=_solver_legend(analysis.solvers), fontsize=8, frameon=False, loc="upper left")
+    return figure
+
+
+def rotor_wing_frequency_plot(analysis: SubcaseAnalysis, max_per_rev: float = 3.0) -> str:
+    return to_png(rotor_wing_frequency_figure(analysis, max_per_rev))
+
+
+def wing_and_lag_figure(analyses: list[SubcaseAnalysis], labels: tuple[str, str] = ("wing_beam", "lag_regressive"),
+                        title: str = ""):
+    """The paper's Fig. 14 (there RCAS only; here both solvers): the wing beam mode and the regressive lag mode
+    of every sweep member, (a) frequency and (b) damping vs airspeed. One colour per member; the first mode thick
+    with round markers, the second thin with triangles; modal solid, FE dashed. Each line's label is
+    '<member> <mode> <solver>'."""
+    figure, (ax_f, ax_d) = plt.subplots(1, 2, figsize=(12.5, 4.6))
+    colours = plt.get_cmap("tab10").colors
+    damping, handles, solvers = [], [], set()
+    style = {labels[0]: dict(linewidth=2.0, marker="o"), labels[1]: dict(linewidth=1.0, marker="^")}
+    for i, analysis in enumerate(analyses):
+        colour = colours[i % len(colours)]
+        member = analysis.subcase.member or analysis.subcase.id
+        found = []
+        for label in labels:
+            mode = analysis.mode(label)
+            if mode is None:
+                continue
+            found.append(label)
+            for solver in mode.track:
+                v, f, d = analysis.series(mode, solver)
+                kwargs = dict(color=colour, linestyle=LINESTYLE[solver], markersize=3, label=f"{member} {label} {solver}",
+                              **style[label])
+                ax_f.plot(v, f, **kwargs)
+                ax_d.plot(v, 100 * d, **kwargs)
+                damping.append(100 * d)
+                solvers.add(solver)
+        missing = [l for l in labels if l not in found]
+        handles.append(Line2D([], [], color=colour, linewidth=2,
+                              label=member + (f" (no {', '.join(missing)})" if missing else "")))
+    _damping_axis(ax_d, damping)
+    for ax in (ax_f, ax_d):
+        ax.set_xlabel("airspeed (kt)")
+        ax.grid(alpha=0.3)
+    ax_f.set_ylabel("frequency (Hz)")
+    ax_f.set_title(f"(a) frequency: {labels[0]} (thick, o) and {labels[1]} (thin, ^)")
+    ax_d.set_title("(b) damping")
+    mode_handles = [Line2D([], [], color="black", label=l, **style[l]) for l in labels]
+    ordered = [s for s in LINESTYLE if s in solvers]
+    figure.legend(handles=handles + mode_handles + _solver_legend(ordered), loc="center left",
+                  bbox_to_anchor=(1.0, 0.5), fontsize=8, frameon=False)
+    if title:
+        figure.suptitle(title, fontsize=10)
+    return figure
+
+
+def wing_and_lag_plot(analyses: list[SubcaseAnalysis], title: str = "") -> str:
+    return to_png(wing_and_lag_figure(analyses, title=title))
+
+
+SHAPE_PANELS = (("flap", "flap (out of plane)"), ("lag", "lag (in plane)"), ("feathering", "feathering / twist"))
+
+
+def mode_shape_figure(analysis: SubcaseAnalysis, modes, speeds_kt: list[float]):
+    """Span-wise shapes (compare.mode_shapes): one row per mode, columns flap, lag and feathering against r/R;
+    one colour per airspeed, modal solid, FE dashed. Each line's label is '<mode> <quantity> <solver> <speed>'."""
+    from .mode_shapes import span_shape
+
+    rows = max(len(modes), 1)
+    height = 1.7 * rows + 0.9
+    figure, axes = plt.subplots(rows, 3, figsize=(11.5, height), squeeze=False, sharex=True)
+    figure.subplots_adjust(top=1.0 - 0.75 / height, hspace=0.25)
+    colours = plt.get_cmap("Dark2").colors
+    for r, mode in enumerate(modes):
+        notes = []
+        for s, speed in enumerate(speeds_kt):
+            for solver in mode.track:
+                shape = span_shape(analysis, mode, solver, speed)
+                if shape is None:
+                    continue
+                for c, (key, _) in enumerate(SHAPE_PANELS):
+                    axes[r, c].plot(shape.stations[key], shape.values[key], color=colours[s % len(colours)],
+                                    linestyle=LINESTYLE[solver], marker=MARKER[solver], markersize=4,
+                                    label=f"{mode.label} {key} {solver} {shape.speed_kt:g}")
+                if solver == "modal" or len(mode.track) == 1:
+                    notes.append(f"{shape.speed_kt:g} kt: {shape.frequency_hz:.2f} Hz, {100 * shape.damping_ratio:.1f} %,"
+                                 f" rotor {100 * shape.blade_share:.0f} %")
+        axes[r, 0].set_ylabel(mode.label, fontsize=8)
+        axes[r, 2].annotate("\n".join(notes), (1.03, 0.5), xycoords="axes fraction", fontsize=7, va="center")
+        reach = max([1.0] + [float(np.nanmax(np.abs(l.get_ydata()))) for ax in axes[r] for l in ax.get_lines()])
+        for ax in axes[r]:
+            ax.axhline(0.0, color="black", linewidth=0.6)
+            ax.set_ylim(-1.05 * reach, 1.05 * reach)
+            ax.grid(alpha=0.3)
+    for c, (_, title) in enumerate(SHAPE_PANELS):
+        axes[0, c].set_title(title, fontsize=9)
+        axes[-1, c].set_xlabel("r / R")
+    handles = [Line2D([], [], color=colours[s % len(colours)], linewidth=2, label=f"{v:g} kt")
+               for s, v in enumerate(speeds_kt)]
+    figure.legend(handles=handles + _solver_legend(analysis.solvers), loc="upper center", ncol=6, fontsize=8,
+                  frameon=False, bbox_to_anchor=(0.5, 1.0 - 0.3 / height))
+    figure.suptitle(f"{analysis.subcase.id}: blade shapes, one blade at the azimuth of its largest motion; flap "
+                    "relative to the shaft (gimbal tilt included); energy-weighted, the mode's largest coordinate = 1",
+                    fontsize=9, y=1.0 - 0.05 / height)
+    return figure
+
+
+def mode_shape_plot(analysis: SubcaseAnalysis, modes, speeds_kt: list[float]) -> str:
+    return to_png(mode_shape_figure(analysis, modes, speeds_kt))

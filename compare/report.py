@@ -11,18 +11,24 @@ import pandas as pd
 
 from cases.results import VERSION
 
+from .mode_shapes import rotor_modes, shape_speeds
 from .paper import describe
-from .plots import fan_plot, fan_rows, followed_mode_plots, is_fan, mode_plots, trim_plot
+from .plots import (fan_plot, fan_rows, followed_mode_plots, is_fan, mode_plots, mode_shape_plot,
+                    rotor_wing_frequency_plot, trim_plot, wing_and_lag_plot)
 from .store import status_counts
 from .study import Comparison
 from .tolerances import FAIL, NOT_APPLICABLE, PASS
+from .trends import BEYOND_RANGE, NO_VALUE, NOT_RUN, NOT_STATED
 
 STYLE = """
 body { font-family: system-ui, sans-serif; margin: 1.5em; color: #222; }
 table { border-collapse: collapse; font-size: 12px; margin: 0.5em 0 1.2em; }
 th, td { border: 1px solid #ccc; padding: 2px 6px; text-align: left; vertical-align: top; }
 th { background: #f0f0f0; }
+td { max-width: 22em; overflow-wrap: anywhere; }
 td.pass { background: #d8f0d8; } td.fail { background: #f6cccc; font-weight: bold; } td.na { color: #888; }
+tr.group td { background: #f7f7f7; font-weight: bold; border-top: 2px solid #999; }
+td.quote { max-width: 30em; font-size: 11px; color: #444; }
 td.skipped { color: #a60; } td.failed { color: #b00; font-weight: bold; }
 img { max-width: 100%; } h2 { border-top: 2px solid #888; padding-top: 0.6em; }
 .note { color: #555; font-size: 13px; max-width: 70em; }
@@ -73,13 +79,26 @@ def _table(frame: pd.DataFrame) -> str:
     return f"<table><tr>{head}</tr>{''.join(cells)}</table>"
 
 
-def summary_view(summary: pd.DataFrame) -> pd.DataFrame:
-    """The summary table as shown at the top of the report."""
+def _short_run(run: str, notes: dict[str, int] | None) -> str:
+    """A run state for a table cell: 'skipped [1]' with the reason numbered in ``notes``; as is without notes."""
+    if notes is None or not run.startswith(("skipped", "failed", "not run")):
+        return run
+    state, _, reason = run.partition(": ")
+    if not reason:
+        return state
+    number = notes.setdefault(reason, len(notes) + 1)
+    return f"{state} [{number}]"
+
+
+def summary_view(summary: pd.DataFrame, notes: dict[str, int] | None = None) -> pd.DataFrame:
+    """The summary table as shown at the top of the report. With ``notes`` (a dict filled here), a skipped or
+    failed run's reason becomes a number into it, so long reasons leave the cells (the report lists them)."""
     if summary.empty:
         return summary
     view = summary.copy()
     for solver in ("modal", "fem"):
-        view[f"{solver}_flutter"] = [_speed(s, v, r) for s, v, r in
+        view[f"{solver}_flutter"] = [_speed(s, v, _short_run(r, notes)) if not r.startswith(("ok", "partial")) else
+                                     _speed(s, v, r) for s, v, r in
                                      zip(view[f"{solver}_status"], view[f"{solver}_flutter_speed_kt"], view[f"{solver}_run"])]
         view[f"{solver}_lowest"] = [
             "" if not (r == "ok" or r.startswith("partial")) else (f"{m}: {_speed(s, v, r)}" if m else _speed(s, v, r))
@@ -89,7 +108,178 @@ def summary_view(summary: pd.DataFrame) -> pd.DataFrame:
     return view[list(SUMMARY_COLUMNS)].rename(columns=SUMMARY_COLUMNS)
 
 
-def _case_section(comparison: Comparison, case_id: str) -> str:
+def _nothing_ran(summary: pd.DataFrame) -> pd.Series:
+    """Sub-cases where no solver has results: they collapse to one line of the summary."""
+    return ~summary["modal_run"].str.startswith(("ok", "partial")) & ~summary["fem_run"].str.startswith(("ok", "partial"))
+
+
+def summary_section(summary: pd.DataFrame, cases: dict | None = None) -> str:
+    """The summary as read at 1,400 px: rows grouped by case under a heading row, each member by its sweep
+    value only; a skipped or failed run a short mark with its reason numbered in a <details> below; sub-cases
+    no solver ran collapsed to one line (their ids and reasons in a <details>)."""
+    if summary.empty:
+        return "<p class='note'>(no sub-cases)</p>"
+    idle = _nothing_ran(summary)
+    notes: dict[str, int] = {}
+    shown = summary[~idle]
+    view = summary_view(shown, notes) if not shown.empty else shown
+    head = "".join(f"<th>{html.escape(c)}</th>" for c in view.columns) if not view.empty else ""
+    rows, case_now = [], None
+    for (_, source), (_, row) in zip(shown.iterrows(), view.iterrows()):
+        if source["case_id"] != case_now:
+            case_now = source["case_id"]
+            case = (cases or {}).get(case_now)
+            title = f"{case.info.figure}: {case.info.title}" if case is not None else case_now
+            rows.append(f"<tr class='group'><td colspan='{len(view.columns)}'><a href='#{html.escape(case_now)}'>"
+                        f"{html.escape(title)}</a> <span class='note'>({html.escape(case_now)})</span></td></tr>")
+        cells = []
+        for column, value in row.items():
+            if column == SUMMARY_COLUMNS["subcase_id"]:
+                member = source["sweep_parameter"] and f"{source['sweep_parameter']}={source['sweep_value']}"
+                value = member or "(unswept)"
+            text = _number(value, 3) if isinstance(value, float) else html.escape(str(value))
+            css = {PASS: "pass", FAIL: "fail", NOT_APPLICABLE: "na"}.get(str(value), "")
+            if isinstance(value, str) and value.startswith(("skipped", "failed")):
+                css = value.split(" ")[0].split(":")[0]
+            cells.append(f"<td class='{css}'>{text}</td>" if css else f"<td>{text}</td>")
+        rows.append("<tr>" + "".join(cells) + "</tr>")
+    parts = [f"<table><tr>{head}</tr>{''.join(rows)}</table>"] if rows else []
+    if idle.any():
+        gone = summary[idle]
+        reasons = sorted({r for r in pd.concat([gone["modal_run"], gone["fem_run"]])})
+        parts.append(f"<p class='note'><b>{int(idle.sum())} sub-cases ran in no solver</b> "
+                     f"({len(gone['case_id'].unique())} cases: {html.escape(', '.join(gone['case_id'].unique()))}). "
+                     "<details><summary>which, and why</summary><ul>"
+                     + "".join(f"<li>{html.escape(r)}: {html.escape(', '.join(gone[(gone['modal_run'] == r) | (gone['fem_run'] == r)]['subcase_id']))}</li>"
+                               for r in reasons) + "</ul></details></p>")
+    if notes:
+        parts.append("<details><summary>reasons of the runs marked skipped or failed [n]</summary><ol>"
+                     + "".join(f"<li>{html.escape(reason)}</li>" for reason in notes) + "</ol></details>")
+    return "\n".join(parts)
+
+
+VERDICT_CSS = {PASS: "pass", FAIL: "fail", NOT_STATED: "na", NOT_RUN: "skipped", NO_VALUE: "na", BEYOND_RANGE: "na"}
+
+
+def trend_section(trends: pd.DataFrame) -> str:
+    """The paper-trend table: per stated effect the paper's value, each solver's baseline -> member and change,
+    and the verdicts on sign and size; the quotation and its place in a cell of its own."""
+    if trends.empty:
+        return "<p class='note'>(no stated effect of the paper concerns the sub-cases of this run)</p>"
+    head = ["figure", "effect (sub-case: baseline → member)", "quantity", "paper", "size asked",
+            "modal", "sign", "size", "FE", "sign", "size", "the paper's words"]
+    rows = []
+    for t in trends.itertuples():
+        def member(sub: str) -> str:
+            return sub.split("[", 1)[1].rstrip("]") if "[" in sub else sub
+        what = f"{member(t.baseline)} → {' | '.join(member(m) for m in t.member.split(' | '))}"
+        quantity = t.quantity.replace("_", " ") + (f" at {t.speed_kt:g} kt" if np.isfinite(t.speed_kt) else "") \
+            + f" ({t.mode})"
+        cells = [html.escape(t.figure), html.escape(what), html.escape(quantity), html.escape(t.paper),
+                 html.escape(t.size_rule)]
+        for solver in ("modal", "fem"):
+            change = getattr(t, f"{solver}_change")
+            note = getattr(t, f"{solver}_note")
+            text = f"{getattr(t, f'{solver}_baseline')} → {getattr(t, f'{solver}_member')}"
+            if np.isfinite(change):
+                text += f" ({change:+.3g} {t.unit})" if t.unit == "Hz" else f" ({change:+.1f} {t.unit})"
+            if note:
+                text += f" [{note}]"
+            cells.append(html.escape(text))
+            for verdict in (getattr(t, f"{solver}_sign"), getattr(t, f"{solver}_size")):
+                css = VERDICT_CSS.get(verdict, "")
+                cells.append(f"<span class='{css}'>{html.escape(verdict.replace('_', ' '))}</span>" if css else
+                             html.escape(verdict))
+        quote = f"“{html.escape(t.quote)}” ({html.escape(t.location)})"
+        tds = []
+        for i, cell in enumerate(cells):
+            css = ""
+            if cell.startswith("<span class='"):
+                css = cell.split("'")[1]
+                cell = cell.split(">", 1)[1].rsplit("<", 1)[0]
+            tds.append(f"<td class='{css}'>{cell}</td>" if css else f"<td>{cell}</td>")
+        tds.append(f"<td class='quote'>{quote}</td>")
+        rows.append("<tr>" + "".join(tds) + "</tr>")
+    counts = {}
+    for solver in ("modal", "fem"):
+        for kind in ("sign", "size"):
+            column = trends[f"{solver}_{kind}"]
+            counts[(solver, kind)] = f"{int((column == PASS).sum())} of {int(column.isin([PASS, FAIL]).sum())}"
+    lead = ("<p class='note'>Each effect the paper states in its text (cases/data/paper/trends.toml), its value "
+            "beside each solver's, computed from the flutter and eigen tables. <b>sign</b>: our change has the "
+            "paper's direction (unstable throughout counts below every crossing, stable throughout above); "
+            "<b>size</b>: within the band shown (half the paper's change, at least the resolution of its numbers: "
+            "5 kt, 0.5 % critical, 0.02 Hz, 1 %), or the member's stated status; <i>not stated</i>: the paper gives "
+            "no sign or no size; <i>beyond range</i>: our member is stable (unstable) over the whole range and the "
+            "paper's band reaches past that end; <i>not run</i>: a solver has no results for a sub-case (never a "
+            "pass). Passing: "
+            + "; ".join(f"{'modal' if s == 'modal' else 'FE'} {k} {v}" for (s, k), v in counts.items()) + ".</p>")
+    return lead + "<table><tr>" + "".join(f"<th>{h}</th>" for h in head) + "</tr>" + "".join(rows) + "</table>"
+
+
+def _elastic(analysis) -> bool:
+    return analysis.subcase.model.rotor.blade_model == "elastic"
+
+
+def _paper_plots(case, have_results: list) -> list[str]:
+    """The paper's Fig. 8 (rotor and wing frequencies) for an unswept elastic case, and its Fig. 14 (the wing beam
+    beside the regressive lag mode over the sweep) for a swept elastic one, both solvers."""
+    elastic = [a for a in have_results if _elastic(a)]
+    if not elastic:
+        return []
+    if len(case.subcases) == 1:
+        return [f"<img alt='rotor and wing mode frequencies' src='{rotor_wing_frequency_plot(elastic[0])}'>"]
+    figure = "the paper's Fig. 14, " if "14" in case.info.figure else ""
+    title = (f"{case.id}: wing beam and regressive lag mode across the sweep ({figure}both solvers); at a soft "
+             "in-plane member (lag below 1/rev) the regressive lag is 1/rev - nu")
+    return [f"<img alt='wing beam and regressive lag' src='{wing_and_lag_plot(elastic, title=title)}'>"]
+
+
+def shape_subcases(comparison: Comparison) -> dict[str, str]:
+    """Sub-case id -> '' for the sub-cases whose mode shapes the report draws, or -> the id of the sub-case with
+    the same model whose shapes stand for it. Drawn: unswept cases, every trend's baseline, and every sub-case
+    of a trend that reads a mode other than its case's followed one (the regressive lag of Figs. 14 and 17);
+    each model once (the parametric baseline recurs in Figs. 13 and 15-18). A figure costs seconds, so not
+    every member of every sweep gets one; the eigen table has every shape."""
+    wanted = [c.subcases[0].id for c in comparison.cases.values() if len(c.subcases) == 1]
+    for t in comparison.trends.itertuples() if not comparison.trends.empty else []:
+        wanted.append(t.baseline)
+        case = comparison.cases.get(t.baseline.split("[")[0])
+        followed = case.reference.followed_mode if case is not None and case.reference else None
+        if t.mode != followed:
+            wanted += [t.baseline, *t.member.split(" | ")]
+    hashes = {}
+    runs = comparison.runs
+    if not runs.empty and "model_hash" in runs:
+        hashes = dict(zip(runs["subcase_id"], runs["model_hash"]))
+    chosen: dict[str, str] = {}
+    first_of: dict[str, str] = {}
+    order = [s.id for c in comparison.cases.values() for s in c.subcases]
+    for subcase_id in sorted(set(wanted) & set(order), key=order.index):
+        model = hashes.get(subcase_id, subcase_id)
+        chosen[subcase_id] = first_of.setdefault(model, subcase_id) if model in first_of else ""
+    return chosen
+
+
+def _mode_shapes(analysis, followed: str | None, shapes: dict[str, str]) -> str:
+    """Span-wise blade shapes of the rotor modes (and the followed mode) at the lowest speed and near flutter,
+    collapsed in a <details>, for the sub-cases of ``shapes`` (see shape_subcases)."""
+    if not _elastic(analysis) or analysis.subcase.id not in shapes:
+        return ""
+    same = shapes[analysis.subcase.id]
+    if same:
+        return (f"<p class='note'>mode shapes: the same model as <a href='#{html.escape(same)}'>"
+                f"{html.escape(same)}</a>, drawn there</p>")
+    modes = rotor_modes(analysis, followed=followed)
+    if not modes:
+        return ""
+    speeds = shape_speeds(analysis, followed)
+    return (f"<details><summary>mode shapes: {len(modes)} rotor modes (and the followed mode) at "
+            f"{', '.join(f'{v:g}' for v in speeds)} kt</summary>"
+            f"<img alt='mode shapes' src='{mode_shape_plot(analysis, modes, speeds)}'></details>")
+
+
+def _case_section(comparison: Comparison, case_id: str, shapes: dict[str, str]) -> str:
     case = comparison.cases[case_id]
     analyses = [comparison.analyses[s.id] for s in case.subcases if s.id in comparison.analyses]
     label = case.reference.followed_mode if case.reference else None
@@ -104,12 +294,14 @@ def _case_section(comparison: Comparison, case_id: str) -> str:
     have_results = [a for a in analyses if a.solvers]
     if label and have_results:
         parts.append(f"<img alt='followed mode' src='{followed_mode_plots(have_results, label, paper_kt)}'>")
+    parts += _paper_plots(case, have_results)
     if is_fan(have_results):
         parts.append(_fan_section(have_results))
         have_results = []             # one airspeed per member: the fan says it all; the tables hold the rest
     for analysis in have_results:
-        parts.append(f"<h3>{html.escape(analysis.subcase.id)}</h3>")
+        parts.append(f"<h3 id='{html.escape(analysis.subcase.id)}'>{html.escape(analysis.subcase.id)}</h3>")
         parts.append(f"<img alt='modes' src='{mode_plots(analysis, paper_kt.get(analysis.subcase.member))}'>")
+        parts.append(_mode_shapes(analysis, label, shapes))
         flutter = comparison.flutter[comparison.flutter["subcase_id"] == analysis.subcase.id]
         if not flutter.empty:
             wide = flutter.pivot_table(index="mode_label", columns="solver", values=["status", "flutter_speed_kt"],
@@ -156,6 +348,7 @@ def write_report(comparison: Comparison, out_dir: Path) -> Path:
     out = Path(out_dir) / "report.html"
     tol = comparison.tolerances
     counts = status_counts(comparison.runs)
+    shapes = shape_subcases(comparison)
     index = " · ".join(f"<a href='#{html.escape(c)}'>{html.escape(comparison.cases[c].info.figure or c)}</a>"
                        for c in comparison.cases)
     body = [
@@ -166,9 +359,10 @@ def write_report(comparison: Comparison, out_dir: Path) -> Path:
         f"{tol.flutter_speed_kt:g} kt; paper band {tol.paper_band_kt:g} kt ({tol.paper_band_approximate_kt:g} kt "
         "for the paper's 'about' values). Modal solver solid lines, FE solver dashed. Flutter speed: the lowest "
         "airspeed where the mode's damping goes from non-negative to negative, linearly interpolated.</p>",
-        f"<p>{index}</p>",
-        "<h2>Summary</h2>", _table(summary_view(comparison.summary)),
-        *(_case_section(comparison, c) for c in comparison.cases),
+        f"<p>{index} · <a href='#trends'>paper trends</a></p>",
+        "<h2>Summary</h2>", summary_section(comparison.summary, comparison.cases),
+        "<h2 id='trends'>The paper's stated effects</h2>", trend_section(comparison.trends),
+        *(_case_section(comparison, c, shapes) for c in comparison.cases),
     ]
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text("<!doctype html><html><head><meta charset='utf-8'><title>whirlpair report</title>"
