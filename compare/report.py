@@ -79,13 +79,22 @@ def _table(frame: pd.DataFrame) -> str:
     return f"<table><tr>{head}</tr>{''.join(cells)}</table>"
 
 
-def _short_run(run: str, notes: dict[str, int] | None) -> str:
-    """A run state for a table cell: 'skipped [1]' with the reason numbered in ``notes``; as is without notes."""
+def _short_reason(run: str, ids: tuple[str, ...]) -> str:
+    """A run state with the sub-case's own ids read as 'this sub-case'."""
+    for name in sorted((i for i in ids if i), key=len, reverse=True):
+        run = run.replace(f"'{name}'", "this sub-case").replace(name, "this sub-case")
+    return run
+
+
+def _short_run(run: str, notes: dict[str, int] | None, ids: tuple[str, ...] = ()) -> str:
+    """A run state for a table cell: 'skipped [1]' with the reason numbered in ``notes``; as is without notes.
+    The sub-case's own ids in a reason read 'this sub-case', so one reason for many sub-cases is one note."""
     if notes is None or not run.startswith(("skipped", "failed", "not run")):
         return run
     state, _, reason = run.partition(": ")
     if not reason:
         return state
+    reason = _short_reason(reason, ids)
     number = notes.setdefault(reason, len(notes) + 1)
     return f"{state} [{number}]"
 
@@ -97,9 +106,10 @@ def summary_view(summary: pd.DataFrame, notes: dict[str, int] | None = None) -> 
         return summary
     view = summary.copy()
     for solver in ("modal", "fem"):
-        view[f"{solver}_flutter"] = [_speed(s, v, _short_run(r, notes)) if not r.startswith(("ok", "partial")) else
-                                     _speed(s, v, r) for s, v, r in
-                                     zip(view[f"{solver}_status"], view[f"{solver}_flutter_speed_kt"], view[f"{solver}_run"])]
+        view[f"{solver}_flutter"] = [_speed(s, v, _short_run(r, notes, (i, c))) if not r.startswith(("ok", "partial"))
+                                     else _speed(s, v, r) for s, v, r, i, c in
+                                     zip(view[f"{solver}_status"], view[f"{solver}_flutter_speed_kt"], view[f"{solver}_run"],
+                                         view["subcase_id"], view["case_id"])]
         view[f"{solver}_lowest"] = [
             "" if not (r == "ok" or r.startswith("partial")) else (f"{m}: {_speed(s, v, r)}" if m else _speed(s, v, r))
             for m, s, v, r in zip(view[f"{solver}_lowest_mode"], view[f"{solver}_lowest_status"],
@@ -146,12 +156,16 @@ def summary_section(summary: pd.DataFrame, cases: dict | None = None) -> str:
     parts = [f"<table><tr>{head}</tr>{''.join(rows)}</table>"] if rows else []
     if idle.any():
         gone = summary[idle]
-        reasons = sorted({r for r in pd.concat([gone["modal_run"], gone["fem_run"]])})
+        why: dict[str, list[str]] = {}
+        for row in gone.itertuples():
+            for solver in ("modal", "fem"):
+                reason = _short_reason(getattr(row, f"{solver}_run"), (row.subcase_id, row.case_id))
+                why.setdefault(f"{solver}: {reason}", []).append(row.subcase_id)
         parts.append(f"<p class='note'><b>{int(idle.sum())} sub-cases ran in no solver</b> "
                      f"({len(gone['case_id'].unique())} cases: {html.escape(', '.join(gone['case_id'].unique()))}). "
                      "<details><summary>which, and why</summary><ul>"
-                     + "".join(f"<li>{html.escape(r)}: {html.escape(', '.join(gone[(gone['modal_run'] == r) | (gone['fem_run'] == r)]['subcase_id']))}</li>"
-                               for r in reasons) + "</ul></details></p>")
+                     + "".join(f"<li>{html.escape(r)}: {html.escape(', '.join(dict.fromkeys(ids)))}</li>"
+                               for r, ids in why.items()) + "</ul></details></p>")
     if notes:
         parts.append("<details><summary>reasons of the runs marked skipped or failed [n]</summary><ol>"
                      + "".join(f"<li>{html.escape(reason)}</li>" for reason in notes) + "</ol></details>")

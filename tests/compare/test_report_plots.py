@@ -118,27 +118,30 @@ def _summary(rows):
     return pd.DataFrame([{**base, **r} for r in rows])
 
 
-LONG = ("solver_fem cannot analyze case 'fig15_yoke_flap_and_pitch_link[flap_stiffness_lb_in2_scale=0.8]': "
-        "aero.unsteady_model = 'thin_airfoil' (unsteady aerodynamics); aero.section_model = 'c81' (C81 airfoil "
+LONG = ("solver_fem cannot analyze case '{}': aero.unsteady_model = 'thin_airfoil' (unsteady aerodynamics); aero.section_model = 'c81' (C81 airfoil "
         "tables) is not supported yet")
 
 
 def test_summary_collapses_skips_and_keeps_cells_short():
     rows = [{"subcase_id": f"fig15_yoke_flap_and_pitch_link[flap_stiffness_lb_in2_scale={s}]",
              "case_id": "fig15_yoke_flap_and_pitch_link", "sweep_parameter": "flap_stiffness_lb_in2_scale",
-             "sweep_value": s, "modal_run": "ok", "fem_run": f"skipped: {LONG}"} for s in ("0.8", "1.0", "1.2")]
+             "sweep_value": s, "modal_run": "ok",
+             "fem_run": "skipped: " + LONG.format(f"fig15_yoke_flap_and_pitch_link[flap_stiffness_lb_in2_scale={s}]")}
+            for s in ("0.8", "1.0", "1.2")]
     rows.append({"subcase_id": "fig99_nothing", "case_id": "fig99_nothing", "sweep_parameter": None,
                  "sweep_value": None, "modal_run": "skipped: waiting_for_airfoil_data: a.c81",
                  "fem_run": "skipped: waiting_for_airfoil_data: a.c81"})
     page = summary_section(_summary(rows))
     table, rest = page.split("</table>", 1)
     cells = re.findall(r"<td[^>]*>(.*?)</td>", table)
-    assert "skipped [1]" in cells and LONG not in table
+    assert "skipped [1]" in cells and "cannot analyze" not in table
     assert max(len(c) for c in cells if "colspan" not in c and "<a " not in c) <= 40
     assert "flap_stiffness_lb_in2_scale=0.8" in cells                # the member, not the whole id
     assert "fig99_nothing" not in table                              # ran in no solver: out of the table...
     assert "1 sub-cases ran in no solver" in rest and "fig99_nothing" in rest   # ...into one line and a detail
-    assert "<details>" in rest and rest.count(LONG.replace("'", "&#x27;")) == 1   # each reason once
+    assert "<details>" in rest
+    # one reason for the three members (each names its own sub-case): one note, the id read as 'this sub-case'
+    assert "[2]" not in table and rest.count("solver_fem cannot analyze case this sub-case: aero.unsteady") == 1
 
 
 def test_trend_section_colours_verdicts_and_quotes_the_paper():
