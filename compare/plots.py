@@ -228,7 +228,7 @@ def fan_plot(analyses: list[SubcaseAnalysis], max_per_rev: float = 10.0) -> str:
 # --- the paper's Figs. 8 and 14, and span-wise mode shapes --------------------------------------------
 
 
-def rotor_wing_frequency_figure(analysis: SubcaseAnalysis, max_per_rev: float = 3.0):
+def rotor_wing_frequency_figure(analysis: SubcaseAnalysis, max_per_rev: float = 3.0, title: str = ""):
     """The paper's Fig. 8: frequencies of the rotor modes beside the wing/pylon modes vs airspeed, both solvers.
 
     Every mode below max_per_rev that both solvers have (or the one present): airframe modes thick, rotor modes
@@ -258,14 +258,14 @@ def rotor_wing_frequency_figure(analysis: SubcaseAnalysis, max_per_rev: float = 
     ax.set_ylim(0.0, ceiling * 1.05)
     ax.set_xlabel("airspeed (kt)")
     ax.set_ylabel("frequency (Hz)")
-    ax.set_title(f"{analysis.subcase.id}: rotor and wing modes (the paper's Fig. 8); wing/pylon modes thick")
+    ax.set_title(title or f"{analysis.subcase.id}: rotor and wing modes; wing/pylon modes thick")
     ax.grid(alpha=0.3)
     ax.legend(handles=_solver_legend(analysis.solvers), fontsize=8, frameon=False, loc="upper left")
     return figure
 
 
-def rotor_wing_frequency_plot(analysis: SubcaseAnalysis, max_per_rev: float = 3.0) -> str:
-    return to_png(rotor_wing_frequency_figure(analysis, max_per_rev))
+def rotor_wing_frequency_plot(analysis: SubcaseAnalysis, max_per_rev: float = 3.0, title: str = "") -> str:
+    return to_png(rotor_wing_frequency_figure(analysis, max_per_rev, title))
 
 
 def wing_and_lag_figure(analyses: list[SubcaseAnalysis], labels: tuple[str, str] = ("wing_beam", "lag_regressive"),

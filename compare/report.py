@@ -242,7 +242,9 @@ def _paper_plots(case, have_results: list) -> list[str]:
     if not elastic:
         return []
     if len(case.subcases) == 1:
-        return [f"<img alt='rotor and wing mode frequencies' src='{rotor_wing_frequency_plot(elastic[0])}'>"]
+        figure = "the paper's Fig. 8" if "8" in case.info.figure.replace(",", " ").split() else "as the paper's Fig. 8"
+        title = f"{case.id}: rotor and wing modes ({figure}); wing/pylon modes thick"
+        return [f"<img alt='rotor and wing mode frequencies' src='{rotor_wing_frequency_plot(elastic[0], title=title)}'>"]
     figure = "the paper's Fig. 14, " if "14" in case.info.figure else ""
     title = (f"{case.id}: wing beam and regressive lag mode across the sweep ({figure}both solvers); at a soft "
              "in-plane member (lag below 1/rev) the regressive lag is 1/rev - nu")

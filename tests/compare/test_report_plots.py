@@ -158,3 +158,24 @@ def test_trend_section_colours_verdicts_and_quotes_the_paper():
     assert "<td class='pass'>pass</td>" in page and "<td class='skipped'>not run</td>" in page
     assert "184.0 kt → 196.3 kt (+12.3 kt)" in page and "increased from 174 to 183 kt" in page
     assert "modal sign 1 of 1" in page and "FE sign 0 of 0" in page
+
+
+def test_compare_end_to_end_writes_the_trend_table_from_the_fake_solvers(tmp_path, fake_modules, monkeypatch):
+    # the fake solvers flutter at 120 - 2.3 (-15 - delta3) kt (FE 0.5 kt later): delta3 -15 -> -45 is -69 kt
+    from compare import cli
+    from compare.runner import SOLVER_MODULES
+
+    for solver, module in fake_modules.items():
+        monkeypatch.setitem(SOLVER_MODULES, solver, module)
+    out = tmp_path / "out"
+    assert cli.main(["compare", "fig03_single_load_path", "--out", str(out), "--workers", "1",
+                     "--cache-dir", str(tmp_path / "cache")]) == 0
+    trends = pd.read_csv(out / "trends.csv").set_index("id")
+    row = trends.loc["fig03_delta3"]
+    assert row["modal_change"] == pytest.approx(-69.0, abs=1e-6) and row["fem_change"] == pytest.approx(-69.0, abs=1e-6)
+    assert (row["modal_sign"], row["modal_size"], row["fem_sign"], row["fem_size"]) == ("pass",) * 4
+    dual = trends.loc["fig04_dual_load_path"]          # its member (Fig. 4) was not in this run
+    assert dual["modal_sign"] == "not_run" and dual["modal_size"] == "not_run" and "not run" in dual["modal_note"]
+    assert "fig11_undersling_2" not in trends.index    # no sub-case of it in the run
+    page = (out / "report.html").read_text()
+    assert "The paper's stated effects" in page and "120.0 kt → 51.0 kt (-69.0 kt)" in page
