@@ -184,9 +184,12 @@ def trend_section(trends: pd.DataFrame) -> str:
             "modal", "sign", "size", "FE", "sign", "size", "the paper's words"]
     rows = []
     for t in trends.itertuples():
-        def member(sub: str) -> str:
-            return sub.split("[", 1)[1].rstrip("]") if "[" in sub else sub
-        what = f"{member(t.baseline)} → {' | '.join(member(m) for m in t.member.split(' | '))}"
+        members = t.member.split(" | ")
+        one_case = len({sub.split("[")[0] for sub in [t.baseline, *members]}) == 1
+
+        def member(sub: str) -> str:   # the sweep value within one case; the whole id across cases
+            return sub.split("[", 1)[1].rstrip("]") if one_case and "[" in sub else sub
+        what = f"{member(t.baseline)} → {' | '.join(member(m) for m in members)}"
         quantity = t.quantity.replace("_", " ") + (f" at {t.speed_kt:g} kt" if np.isfinite(t.speed_kt) else "") \
             + f" ({t.mode})"
         cells = [html.escape(t.figure), html.escape(what), html.escape(quantity), html.escape(t.paper),

@@ -233,8 +233,7 @@ def _run_state(runs: pd.DataFrame, subcase_id: str, solver: str) -> Value | None
     status = row.iloc[0]["status"]
     if status in ("ok", "partial"):
         return None
-    reason = str(row.iloc[0].get("reason", "") or "")
-    return Value(state=NOT_RUN, note=f"{status}" + (f": {reason[:60]}" if reason else ""))
+    return Value(state=NOT_RUN, note=str(status))   # the reason is the run's (runs table, report summary)
 
 
 def _followed_label(flutter: pd.DataFrame, subcase_id: str) -> str:

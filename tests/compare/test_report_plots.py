@@ -158,6 +158,9 @@ def test_trend_section_colours_verdicts_and_quotes_the_paper():
     assert "<td class='pass'>pass</td>" in page and "<td class='skipped'>not run</td>" in page
     assert "184.0 kt → 196.3 kt (+12.3 kt)" in page and "increased from 174 to 183 kt" in page
     assert "modal sign 1 of 1" in page and "FE sign 0 of 0" in page
+    across = trends.assign(baseline="fig03_single_load_path[delta3_deg=-15]",
+                           member="fig04_dual_load_path[delta3_deg=-15]")
+    assert "fig03_single_load_path[delta3_deg=-15] → fig04_dual_load_path[delta3_deg=-15]" in trend_section(across)
 
 
 def test_compare_end_to_end_writes_the_trend_table_from_the_fake_solvers(tmp_path, fake_modules, monkeypatch):

@@ -63,7 +63,7 @@ def test_a_solver_that_skipped_a_subcase_says_so_and_is_no_pass():
     flutter = _flutter([(BASE, "modal", "crossing", 170.0), (PLUS, "modal", "crossing", 181.0)])
     row = _row(trend, flutter, runs=_runs([BASE, PLUS], fem_status="skipped"))
     assert row["fem_sign"] == NOT_RUN and row["fem_size"] == NOT_RUN
-    assert row["fem_note"].startswith("baseline: skipped: C81") and math.isnan(row["fem_change"])
+    assert row["fem_note"] == "baseline: skipped" and math.isnan(row["fem_change"])
     asked_for_modal_only = _runs([BASE, PLUS])
     asked_for_modal_only = asked_for_modal_only[asked_for_modal_only["solver"] == "modal"]
     row = _row(trend, flutter, runs=asked_for_modal_only)
