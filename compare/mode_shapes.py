@@ -114,12 +114,13 @@ def span_shape(analysis: SubcaseAnalysis, mode: Mode, solver: str, speed_kt: flo
 
 def rotor_modes(analysis: SubcaseAnalysis, max_per_rev: float = 3.0, followed: str | None = None) -> list[Mode]:
     """The modes whose shapes are worth drawing: every mode both solvers have (or the one solver present) below
-    max_per_rev whose dominant family is blade or gimbal motion, and the followed mode (its rotor part)."""
+    max_per_rev whose dominant family is blade or gimbal motion, and the followed mode (its rotor part); no
+    real roots."""
     ceiling = max_per_rev * analysis.subcase.model.operating.rotor_speed_rpm / 60.0
     chosen = []
     for mode in analysis.modes:
-        if len(mode.track) < len(analysis.solvers) or not mode.character.mean_frequency_hz <= ceiling:
-            continue
+        if len(mode.track) < len(analysis.solvers) or not 0.0 < mode.character.mean_frequency_hz <= ceiling:
+            continue  # real roots (0 Hz, non-oscillating) have no whirl or shape to tell a mode by
         if mode.label == followed or not mode.character.airframe and mode.character.family != "unnamed":
             chosen.append(mode)
     return chosen

@@ -237,7 +237,8 @@ def rotor_wing_frequency_figure(analysis: SubcaseAnalysis, max_per_rev: float = 
     figure, ax = plt.subplots(figsize=(9.5, 5.5))
     rpm = analysis.subcase.model.operating.rotor_speed_rpm
     ceiling = max_per_rev * rpm / 60.0
-    shown = [m for m in analysis.modes if len(m.track) == len(analysis.solvers) and _mean_frequency_hz(analysis, m) <= ceiling]
+    shown = [m for m in analysis.modes if len(m.track) == len(analysis.solvers)
+             and 0.0 < _mean_frequency_hz(analysis, m) <= ceiling]   # real roots (0 Hz) are not modes of the figure
     for i, mode in enumerate(shown):
         colour = MODE_COLOURS[i % len(MODE_COLOURS)]
         width = 2.2 if mode.character.airframe else 1.1

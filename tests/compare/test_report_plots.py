@@ -38,10 +38,20 @@ def _elastic_modes(mode_factory, subcase, lag_scale=1.0):
     ]
 
 
+def _with_real_root(eigen):
+    """A non-oscillating root at every speed (0 Hz, real -5/s) carrying lag_0 and wing_beam, as the solvers give."""
+    extra = eigen.drop_duplicates("speed_kt").copy()
+    shapes = [c for c in eigen.columns if c.startswith("shape_")]
+    extra[shapes] = 0.0
+    extra[["shape_lag_0_re", "shape_wing_beam_re"]] = [30.0, 0.9]   # weighted, lag_0 leads: lag_collective
+    extra[["frequency_hz", "damping_ratio", "real_per_s", "imag_rad_per_s", "root"]] = [0.0, 1.0, -5.0, 0.0, 99]
+    return pd.concat([eigen, extra], ignore_index=True)
+
+
 def _analysis(subcase_id, mode_factory, make_eigen, **kw):
     subcase = resolve(subcase_id)[0]
     modes = _elastic_modes(mode_factory, subcase, **kw)
-    eigen = {s: make_eigen(subcase, modes, SPEEDS, solver=s) for s in ("modal", "fem")}
+    eigen = {s: _with_real_root(make_eigen(subcase, modes, SPEEDS, solver=s)) for s in ("modal", "fem")}
     return analyze_subcase(subcase, eigen)
 
 
@@ -61,6 +71,8 @@ def test_fig8_plot_has_every_mode_in_both_solvers(mode_factory, make_eigen):
             line = lines[f"{label} {solver}"]
             assert line.get_linestyle() == style and list(line.get_xdata()) == SPEEDS
     assert lines["wing_beam modal"].get_linewidth() > lines["lag_regressive modal"].get_linewidth()  # wing thick
+    real = [m.label for m in analysis.modes if m.character.mean_frequency_hz == 0.0]
+    assert real and not any(name.startswith(tuple(real)) for name in lines)                     # no real roots
     assert _png_bytes(to_png(figure))[:8] == b"\x89PNG\r\n\x1a\n"
 
 
