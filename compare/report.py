@@ -26,6 +26,7 @@ table { border-collapse: collapse; font-size: 12px; margin: 0.5em 0 1.2em; }
 th, td { border: 1px solid #ccc; padding: 2px 6px; text-align: left; vertical-align: top; }
 th { background: #f0f0f0; }
 td { max-width: 22em; overflow-wrap: anywhere; }
+table.summary td { max-width: 11em; }
 td.pass { background: #d8f0d8; } td.fail { background: #f6cccc; font-weight: bold; } td.na { color: #888; }
 tr.group td { background: #f7f7f7; font-weight: bold; border-top: 2px solid #999; }
 td.quote { max-width: 30em; font-size: 11px; color: #444; }
@@ -123,16 +124,36 @@ def _nothing_ran(summary: pd.DataFrame) -> pd.Series:
     return ~summary["modal_run"].str.startswith(("ok", "partial")) & ~summary["fem_run"].str.startswith(("ok", "partial"))
 
 
+def _verdict_pair(a: str, b: str) -> str:
+    short = {NOT_APPLICABLE: "—"}
+    return f"{short.get(a, a)} / {short.get(b, b)}"
+
+
+def _compact(view: pd.DataFrame) -> pd.DataFrame:
+    """The summary view in ten columns for the page: the parity verdicts (followed mode's flutter speed, all
+    modes) in one, the paper verdicts (modal, FE) in one; 'not compared' as a dash."""
+    out = view.drop(columns=[SUMMARY_COLUMNS[c] for c in ("flutter_verdict", "parity_verdict", "paper_verdict_modal",
+                                                           "paper_verdict_fem")])
+    at = list(out.columns).index(SUMMARY_COLUMNS["flutter_difference_kt"]) + 1
+    out.insert(at, "parity: flutter / all modes",
+               [_verdict_pair(a, b) for a, b in zip(view[SUMMARY_COLUMNS["flutter_verdict"]],
+                                                    view[SUMMARY_COLUMNS["parity_verdict"]])])
+    out["paper: modal / FE"] = [_verdict_pair(a, b) for a, b in zip(view[SUMMARY_COLUMNS["paper_verdict_modal"]],
+                                                                    view[SUMMARY_COLUMNS["paper_verdict_fem"]])]
+    return out
+
+
 def summary_section(summary: pd.DataFrame, cases: dict | None = None) -> str:
-    """The summary as read at 1,400 px: rows grouped by case under a heading row, each member by its sweep
-    value only; a skipped or failed run a short mark with its reason numbered in a <details> below; sub-cases
-    no solver ran collapsed to one line (their ids and reasons in a <details>)."""
+    """The summary as read at 1,400 px: ten columns of at most 11em (verdicts paired), rows grouped by case under
+    a heading row, each member by its sweep value only; a skipped or failed run a short mark with its reason
+    numbered in a <details> below; sub-cases no solver ran collapsed to one line (ids and reasons in a
+    <details>)."""
     if summary.empty:
         return "<p class='note'>(no sub-cases)</p>"
     idle = _nothing_ran(summary)
     notes: dict[str, int] = {}
     shown = summary[~idle]
-    view = summary_view(shown, notes) if not shown.empty else shown
+    view = _compact(summary_view(shown, notes)) if not shown.empty else shown
     head = "".join(f"<th>{html.escape(c)}</th>" for c in view.columns) if not view.empty else ""
     rows, case_now = [], None
     for (_, source), (_, row) in zip(shown.iterrows(), view.iterrows()):
@@ -148,12 +169,15 @@ def summary_section(summary: pd.DataFrame, cases: dict | None = None) -> str:
                 member = source["sweep_parameter"] and f"{source['sweep_parameter']}={source['sweep_value']}"
                 value = member or "(unswept)"
             text = _number(value, 3) if isinstance(value, float) else html.escape(str(value))
-            css = {PASS: "pass", FAIL: "fail", NOT_APPLICABLE: "na"}.get(str(value), "")
+            css = {PASS: "pass", FAIL: "fail", NOT_APPLICABLE: "na", "—": "na"}.get(str(value), "")
+            if isinstance(value, str) and " / " in value:   # a pair of verdicts: the worse one colours it
+                pair = value.split(" / ")
+                css = "fail" if FAIL in pair else "pass" if PASS in pair else "na"
             if isinstance(value, str) and value.startswith(("skipped", "failed")):
                 css = value.split(" ")[0].split(":")[0]
             cells.append(f"<td class='{css}'>{text}</td>" if css else f"<td>{text}</td>")
         rows.append("<tr>" + "".join(cells) + "</tr>")
-    parts = [f"<table><tr>{head}</tr>{''.join(rows)}</table>"] if rows else []
+    parts = [f"<table class='summary'><tr>{head}</tr>{''.join(rows)}</table>"] if rows else []
     if idle.any():
         gone = summary[idle]
         why: dict[str, list[str]] = {}

@@ -149,6 +149,9 @@ def test_summary_collapses_skips_and_keeps_cells_short():
     assert "skipped [1]" in cells and "cannot analyze" not in table
     assert max(len(c) for c in cells if "colspan" not in c and "<a " not in c) <= 40
     assert "flap_stiffness_lb_in2_scale=0.8" in cells                # the member, not the whole id
+    heads = re.findall(r"<th>(.*?)</th>", table)
+    assert len(heads) == 10 and "paper: modal / FE" in heads     # verdicts paired: ten columns of <= 11em
+    assert "pass / —" in cells and "<td class='pass'>pass / —</td>" in table
     assert "fig99_nothing" not in table                              # ran in no solver: out of the table...
     assert "1 sub-cases ran in no solver" in rest and "fig99_nothing" in rest   # ...into one line and a detail
     assert "<details>" in rest
