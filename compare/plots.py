@@ -239,6 +239,7 @@ def rotor_wing_frequency_figure(analysis: SubcaseAnalysis, max_per_rev: float = 
     ceiling = max_per_rev * rpm / 60.0
     shown = [m for m in analysis.modes if len(m.track) == len(analysis.solvers)
              and 0.0 < _mean_frequency_hz(analysis, m) <= ceiling]   # real roots (0 Hz) are not modes of the figure
+    ends = []
     for i, mode in enumerate(shown):
         colour = MODE_COLOURS[i % len(MODE_COLOURS)]
         width = 2.2 if mode.character.airframe else 1.1
@@ -248,8 +249,13 @@ def rotor_wing_frequency_figure(analysis: SubcaseAnalysis, max_per_rev: float = 
                     markersize=2.5, label=f"{mode.label} {solver}")
         v, f, _ = analysis.series(mode, next(iter(mode.track)))
         if v.size:
-            ax.annotate(mode.label, (v[-1], f[-1]), xytext=(4, 0), textcoords="offset points", fontsize=7,
-                        color=colour, va="center")
+            ends.append([float(f[-1]), float(v[-1]), mode.label, colour])
+    gap = 0.03 * ceiling * 1.05   # names at the lines' ends, pushed apart to one text line (7 pt in 5.5 in)
+    ends.sort()
+    for k in range(1, len(ends)):
+        ends[k][0] = max(ends[k][0], ends[k - 1][0] + gap)
+    for y, x, label, colour in ends:
+        ax.annotate(label, (x, y), xytext=(4, 0), textcoords="offset points", fontsize=7, color=colour, va="center")
     speeds = np.asarray(analysis.subcase.model.operating.speeds_kt, float)
     for n in (1, 2):
         ax.axhline(n * rpm / 60.0, color="0.5", linestyle=":", linewidth=0.8)
