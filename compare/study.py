@@ -109,7 +109,7 @@ DROPPED_COLUMNS = ("subcase_id", "case_id", "solver", "speed_kt", "run_status", 
 
 
 def dropped_speeds(runs: pd.DataFrame, tables: RunTables, subcases: dict) -> pd.DataFrame:
-    """Every airspeed a solver was asked for and has no roots at, with its run status and why (issue 16: a
+    """Every airspeed a solver was asked for and has no roots at, with its run status and why (a
     dropped speed is a row, never silence). Skipped tasks were not asked to compute anything and have none."""
     rows = []
     for run in runs.itertuples():

@@ -49,7 +49,7 @@ def test_check_fails_when_a_tolerance_is_tightened(tmp_path, fakes):
 def test_one_solver_only_marks_the_other_as_not_run(tmp_path, fakes):
     out = tmp_path / "out"
     assert _main("run", CASE, "--solver", "modal", "--out", out, "--workers", 1, "--no-cache") == 0
-    # one solver forms no parity verdict: a check that asks for one fails (issue 16: nothing compared is no pass);
+    # one solver forms no parity verdict: a check that asks for one fails (nothing compared is no pass);
     # the paper verdicts of the solver that ran are formed, so a paper check passes
     assert _main("report", out, "--check") == 1
     assert _main("report", out, "--check", "paper") == 0

@@ -1,4 +1,4 @@
-"""Study (issue 13): the undersling and precone trends of Figs. 11 and 12 measured on the Fig. 7 model (linear
+"""Study: the undersling and precone trends of Figs. 11 and 12 measured on the Fig. 7 model (linear
 quasi-steady aerodynamics, Table 3 airframe), in both solvers, until solver_fem runs the C81 tables and unsteady
 aerodynamics Figs. 11 and 12 use.
 

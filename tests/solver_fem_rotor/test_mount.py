@@ -1,4 +1,4 @@
-"""Undersling and precone in solver_fem (issue 13): the symmetric top on the gimbal, the trim that the blade
+"""Undersling and precone in solver_fem: the symmetric top on the gimbal, the trim that the blade
 plane's place on the shaft cannot change, the preconed blade flattening against the independent static
 rotating-beam solution (tests/oracles), rotation reversal with the blades moved off the pivot and coned, and
 the geometry itself (where the nodes, horn and swashplate end sit)."""

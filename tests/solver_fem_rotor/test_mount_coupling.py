@@ -1,4 +1,4 @@
-"""The pitch-lag coupling K_pz of precone (issue 13, Fig. 12's explanation) in solver_fem, beside solver_modal.
+"""The pitch-lag coupling K_pz of precone (Fig. 12's explanation) in solver_fem, beside solver_modal.
 
 Fig. 12's cases use C81 tables and unsteady aerodynamics, which solver_fem does not run yet, so these use the
 Fig. 7 model (linear quasi-steady aerodynamics) at 180 kt with the precone set on it. K_pz is the trim column

@@ -1,4 +1,4 @@
-"""Undersling and precone in solver_modal (issue 13): closed forms for the gimballed rotor in vacuum, invariants of
+"""Undersling and precone in solver_modal: closed forms for the gimballed rotor in vacuum, invariants of
 the trim, and the rotation-reversal symmetry with the blades moved off the gimbal pivot and coned."""
 
 from __future__ import annotations
@@ -126,7 +126,7 @@ def hinge_estimate(sc, trim) -> float:
 
 
 def test_precone_moves_the_pitch_lag_coupling_against_the_hinge_mechanism():
-    """Finding (issue 13): on the Table 4 dual load path the cuff/blade feathers on two bearings that pass forces,
+    """Finding: on the Table 4 dual load path the cuff/blade feathers on two bearings that pass forces,
     not moments, at points on its pitch axis, so the steady flap moment reaches the cuff as forces on the axis,
     whose moment about the axis vanishes at first order: the hinge mechanism above is absent. What precone does
     to K_pz here comes instead from the flattened blade (the yoke bends the coned blade toward the plane of

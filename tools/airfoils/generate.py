@@ -1,4 +1,4 @@
-"""Generate the substitute XV-15 C81 airfoil tables (issue 7) and their provenance notes.
+"""Generate the substitute XV-15 C81 airfoil tables and their provenance notes.
 
     python -m tools.airfoils.generate --out cases/data/airfoils \
         --validation-out tools/airfoils/validation

@@ -1,4 +1,4 @@
-"""Fake solver whose every trim fails: trim rows with a failed status, no roots (issue 16's infinite density)."""
+"""Fake solver whose every trim fails: trim rows with a failed status, no roots (as with an infinite air density)."""
 
 import math
 
