@@ -269,14 +269,21 @@ class BeamElements:
                 remembered[rotations.shape] = (rotations, reference, local)
         return reference, local, np.einsum("ga,bai->bgi", shape, local)
 
-    def _strain(self, positions, rotations, element_index, time_s=0.0):
-        """Section strains (Gamma, K) at the stiffness points, flattened (batch, 6 * n_points)."""
+    def _strain_fields(self, positions, rotations, element_index):
+        """What the strain and its Jacobian share at the stiffness points: (metric, reference triad, nodal
+        local rotations, psi, psi', r', exp(psi), J_r(psi))."""
         rotations = self._section_triads(rotations, element_index)
         metric = self._metric_k[element_index][..., None]
         reference, local, psi = self._rotation_field(rotations, self._n_k)
         psi_prime = np.einsum("ga,bai->bgi", self._dn_k, local) / metric
         r_prime = np.einsum("ga,bai->bgi", self._dn_k, positions) / metric
         turn, jacobian = exp_and_right_jacobian(psi)
+        return metric, reference, local, psi, psi_prime, r_prime, turn, jacobian
+
+    def _strain(self, positions, rotations, element_index, time_s=0.0):
+        """Section strains (Gamma, K) at the stiffness points, flattened (batch, 6 * n_points)."""
+        _, reference, _, _, psi_prime, r_prime, turn, jacobian = self._strain_fields(positions, rotations,
+                                                                                   element_index)
         section_triad = reference[:, None] @ turn
         gamma = np.einsum("bgji,bgj->bgi", section_triad, r_prime)
         curvature = np.einsum("bgij,bgj->bgi", jacobian, psi_prime)
@@ -297,12 +304,8 @@ class BeamElements:
         dGamma = Lambda^T dr' + skew(Lambda^T r') (Lambda^T dtheta_r + J_r(psi) dpsi) and
         dK = J_r(psi) dpsi' + D J_r(psi)[dpsi] psi'.
         """
-        rotations = self._section_triads(rotations, element_index)
-        metric = self._metric_k[element_index][..., None]
-        reference, local, psi = self._rotation_field(rotations, self._n_k)
-        psi_prime = np.einsum("ga,bai->bgi", self._dn_k, local) / metric
-        r_prime = np.einsum("ga,bai->bgi", self._dn_k, positions) / metric
-        turn, jacobian = exp_and_right_jacobian(psi)
+        metric, reference, local, psi, psi_prime, r_prime, turn, jacobian = self._strain_fields(
+            positions, rotations, element_index)
         triad_t = np.swapaxes(reference[:, None] @ turn, -1, -2)                       # Lambda^T (b, g, 3, 3)
         gamma = np.einsum("bgij,bgj->bgi", triad_t, r_prime)
         # dpsi_a = P_a (dtheta_a - dtheta_r), P_a = J_l(psi_a)^-1 R_r^T for the end nodes
