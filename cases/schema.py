@@ -454,6 +454,10 @@ class FemNumerics:
             why='a finite difference needs a non-zero step')
     floquet: bool = spec(False, meaning="also compute Floquet stability from the monodromy matrix",
                          source="paper: constant coefficient shown")
+    aero_lag_states: int = spec(5, meaning="lagged angles per panel realizing Theodorsen's C(k) through Wagner's "
+                                "function when aero.unsteady_model = thin_airfoil (2: R. T. Jones' approximation; "
+                                "3 to 6: time-domain fits, tools/wagner)", source="assumption A-NUM", ge=2, le=6,
+            why='exponential approximations of the Wagner function exist for 2 to 6 lags (solver_fem/unsteady.py)')
 
 
 @dataclass(frozen=True, kw_only=True)

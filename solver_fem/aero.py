@@ -15,7 +15,7 @@ Theodorsen's theory about the quarter chord (a = -1/2), the resultant in-plane v
 
 - circulatory lift: the static cl (linear, or the table) at the effective angle alpha_eff, at the quarter
   chord, normal to the resultant velocity; alpha_eff is C(k) applied to the three-quarter-chord angle
-  alpha_34 = alpha + b theta' / U (solver_fem.unsteady: Jones' two lagged angles per panel); drag and moment
+  alpha_34 = alpha + b theta' / U (solver_fem.unsteady: N lagged angles per panel); drag and moment
   coefficients stay at the quasi-steady alpha;
 - apparent mass: L_nc = pi rho b^2 (h'' + U theta' + (b/2) theta'') along n and, about the quarter chord,
   M_nc = -pi rho b^2 ((b/2) h'' + U b theta' + (3/8) b^2 theta''), independent of the table.
@@ -30,7 +30,7 @@ import numpy as np
 
 from cases.constants import SLUG_PER_FT3_TO_LB_S2_PER_IN4, knots_to_in_per_s
 from cases.schema import Aerodynamics, Operating, Rotor
-from solver_fem import unsteady
+from solver_fem.unsteady import WagnerRealization, realization
 from solver_fem.airfoil_tables import TableSections
 from solver_fem.fe.rotations import cross
 
@@ -75,9 +75,11 @@ class LiftingLine:
     tables: TableSections | None = None
     unsteady: bool = False
     speed_of_sound_in_per_s: float = field(default=1116.5 * 12.0)
+    wagner: WagnerRealization = field(default_factory=realization)
 
     @classmethod
-    def from_case(cls, rotor: Rotor, aero: Aerodynamics, operating: Operating | None = None) -> "LiftingLine":
+    def from_case(cls, rotor: Rotor, aero: Aerodynamics, operating: Operating | None = None,
+                  lag_states: int = 2) -> "LiftingLine":
         edges = np.linspace(aero.root_cutout_r_over_R * rotor.radius_in, rotor.radius_in, aero.panel_count + 1)
         centers = 0.5 * (edges[1:] + edges[:-1])
         tables = TableSections.from_case(aero, rotor.radius_in, centers) if aero.section_model == "c81" else None
@@ -85,7 +87,8 @@ class LiftingLine:
         return cls(centers_in=centers, widths_in=np.diff(edges), chord_in=rotor.chord_in,
                    lift_slope_per_rad=aero.lift_slope_per_rad, drag_coefficient=aero.drag_coefficient,
                    moment_coefficient=aero.moment_coefficient, tables=tables,
-                   unsteady=aero.unsteady_model == "thin_airfoil", speed_of_sound_in_per_s=sound)
+                   unsteady=aero.unsteady_model == "thin_airfoil", speed_of_sound_in_per_s=sound,
+                   wagner=realization(lag_states))
 
     @property
     def semichord_in(self) -> float:
@@ -107,7 +110,7 @@ class LiftingLine:
         air_velocity: velocity of the air relative to the section's aerodynamic center; chord_dir: unit chord
         toward the leading edge; normal_dir: unit normal on the suction side (lift side at positive angle of
         attack); span_dir: unit span; density in lb-s^2/in^4; panel: each section's panel index (C81 region).
-        Unsteady model only: motion relative to the hub frame, and lagged, the (..., 2) lagged angles of
+        Unsteady model only: motion relative to the hub frame, and lagged, the (..., N) lagged angles of
         solver_fem.unsteady, or None for their steady values (alpha_eff = alpha_34: the march, module
         docstring of solver_fem.lifting_line); alpha_offset, added to the effective angle (its derivative is
         the states' force). Complex-analytic (complex steps through the C81 tables follow the breakpoint rule).
@@ -127,7 +130,7 @@ class LiftingLine:
             alpha_34 = alpha + b * _dot(motion.angular_velocity, pitch_axis) / speed
         alpha_lift = alpha_34
         if self.unsteady and lagged is not None:
-            alpha_lift = unsteady.effective_angle(alpha_34, lagged)
+            alpha_lift = self.wagner.effective_angle(alpha_34, lagged)
         if alpha_offset is not None:
             alpha_lift = alpha_lift + alpha_offset
         if panel is None:

@@ -321,7 +321,7 @@ def build_fe_rotor(subcase: SubCase, *, airframe: str = "case", lock_feathering:
         add_rigid_blade_bearings(model, nodes, rotor, spans, leads, lock_feathering)
     control = None if lock_feathering else add_pitch_links(model, nodes, rotor.pitch_link, spans, leads, center,
                                                            math.radians(rotor.precone_deg))
-    line = LiftingLine.from_case(rotor, m.aero, op)
+    line = LiftingLine.from_case(rotor, m.aero, op, subcase.numerics.fem.aero_lag_states)
     aero = (_beam_lifting_line(model, rotor, line, elastic) if elastic_blades
             else _rigid_lifting_line(model, rotor, line, nodes, spans, leads, twist))
     airframe_model = add_airframe(model, nodes.shaft, m.airframe, kind, held)

@@ -19,13 +19,13 @@ along their rule-following slopes), so fe differentiates them by complex step.
 Thin-airfoil unsteady model (`LiftingLine.unsteady`): each panel's motion relative to the rotating hub frame
 (the nodes' frame-relative rates and rate derivatives, turned to inertial axes; on a beam interpolated with
 the shape functions, as the inertia is) feeds the pitch-rate and apparent-mass terms; the term then depends on
-rate derivatives (fe assembles its mass-like tangent). The aerodynamic states, two lagged angles per panel
-(solver_fem.unsteady), are not fe DOFs:
+rate derivatives (fe assembles its mass-like tangent). The aerodynamic states, N lagged angles per panel
+(solver_fem.unsteady, N = numerics.fem.aero_lag_states), are not fe DOFs:
 
 - in the trim (predictor and generalized-alpha march) they are held at their steady value, the panel's
   current three-quarter-chord angle (`lagged = None`: alpha_eff = alpha_34). The trim is steady in the hub
   frame, where that is exact (x_j' = 0 at x_j = alpha_34); a march transient sees C(k) = C(0) = 1 instead of
-  Jones' lag, which changes the path to the periodic state, not the state;
+  the lag, which changes the path to the periodic state, not the state;
 - in the stability analysis they are first-order states: `hold_states` fixes them at their trim values, so
   fe's tangents are at constant states, and `state_coupling` gives the rest of the linear system,
   d(residual)/dx and x' = -r x + r alpha_34(q, q') with r = (U / b) b_j (U at trim: the term it multiplies,
@@ -40,7 +40,6 @@ import numpy as np
 import scipy.sparse as sp
 
 import solver_fem.fe as fe
-from solver_fem import unsteady
 from solver_fem.aero import LiftingLine, SectionMotion
 from solver_fem.fe.beam import shape_functions
 from solver_fem.fe.differentiation import COMPLEX_STEP, ForceTerm
@@ -121,7 +120,7 @@ class _PanelGroup:
     # ----- aerodynamic states --------------------------------------------------------------------------------
     @property
     def n_states(self) -> int:
-        return self.node_ids.shape[0] * self.panels_per_row * unsteady.STATES_PER_PANEL
+        return self.node_ids.shape[0] * self.panels_per_row * self.line.wagner.states_per_panel
 
     def steady_loads(self, model, state):
         """SectionLoads (rows, p) at a state with the states at their steady values."""
@@ -130,9 +129,9 @@ class _PanelGroup:
         return self.panel_loads(block.to_inertial(rows), rows, steady=True)[1]
 
     def hold_states(self, model, state):
-        """Hold the states at their steady values at a state (trim): alpha_34 on both lags of every panel."""
+        """Hold the states at their steady values at a state (trim): alpha_34 on every lag of every panel."""
         alpha = np.real(self.steady_loads(model, state).alpha_34)
-        self.lagged = np.repeat(alpha[..., None], unsteady.STATES_PER_PANEL, axis=-1)
+        self.lagged = np.repeat(alpha[..., None], self.line.wagner.states_per_panel, axis=-1)
 
     def release_states(self):
         self.lagged = None
@@ -143,7 +142,7 @@ class _PanelGroup:
         block = FrameBlock.gather(model, state, self)
         dofs = block.element_dofs(model, self)
         n_rows, n_e = dofs.shape
-        p, ns = self.panels_per_row, unsteady.STATES_PER_PANEL
+        p, ns = self.panels_per_row, self.line.wagner.states_per_panel
         h = COMPLEX_STEP
         rows = np.repeat(np.arange(n_rows), n_e)
         unit = np.tile(1j * h * np.eye(n_e), (n_rows, 1))
@@ -156,16 +155,16 @@ class _PanelGroup:
         residual = block.to_frame(rows_p, self._forces(block.to_inertial(rows_p), rows_p, offset))
         per_angle = (residual.imag / h).reshape(n_rows, p, n_e)
         loads = self.steady_loads(model, state)
-        rate = unsteady.state_rates(np.real(loads.speed) / self.line.semichord_in)          # (n_rows, p, ns)
+        rate = self.line.wagner.state_rates(np.real(loads.speed) / self.line.semichord_in)          # (n_rows, p, ns)
         n_x = n_rows * p * ns
         x_index = np.arange(n_x).reshape(n_rows, p, ns)
         n = model.n_dofs
         f_rows = np.broadcast_to(dofs[:, None, None, :], (n_rows, p, ns, n_e))
         f_cols = np.broadcast_to(x_index[..., None], (n_rows, p, ns, n_e))
-        f_vals = unsteady.JONES_AMPLITUDES[None, None, :, None] * per_angle[:, :, None, :]
+        f_vals = self.line.wagner.amplitudes[None, None, :, None] * per_angle[:, :, None, :]
         force = sp.csr_matrix((f_vals.ravel(), (f_rows.ravel(), f_cols.ravel())), shape=(n, n_x))
 
-        def rows_matrix(angle):               # (n_rows, n_e, p) -> (n_x, n_dofs), the same on both lags
+        def rows_matrix(angle):               # (n_rows, n_e, p) -> (n_x, n_dofs), the same on every lag
             values = np.broadcast_to(np.swapaxes(angle, 1, 2)[:, :, None, :], (n_rows, p, ns, n_e))
             return sp.csr_matrix((values.ravel(), (f_cols.ravel(), f_rows.ravel())), shape=(n_x, n))
 

@@ -18,6 +18,7 @@ import pytest
 import solver_fem
 import solver_fem.fe as fe
 from cases import resolve
+from solver_fem import unsteady
 from solver_fem.fe_rotor import build_fe_rotor, stability_state
 from solver_fem.stability import Tangents
 from solver_fem.trim import set_flight, zero_torque_trim
@@ -124,7 +125,8 @@ def test_state_coupling_agrees_with_fe_tangents():
     kept = Tangents.assembled(free, state)
     coupling = free.aero.state_coupling(free.model, state)
     free.aero.release_states()
-    assert coupling.force.shape[1] == 3 * 17 * 2
+    lags = sc.numerics.fem.aero_lag_states
+    assert coupling.force.shape[1] == 3 * 17 * lags
     for name, inputs in (("stiffness", coupling.angle), ("damping", coupling.angle_rate)):
         expected = (getattr(slaved, name) - getattr(kept, name)).toarray()
         got = (coupling.force @ inputs).toarray()
@@ -133,19 +135,29 @@ def test_state_coupling_agrees_with_fe_tangents():
         assert np.abs(expected).max() > 0.0
     # the apparent mass does not depend on the states
     assert np.abs((slaved.mass - kept.mass).toarray()).max() == 0.0
-    # the states' rates (U / b) b_j at trim: positive, the slower lag 0.0455 / 0.3 of the faster
+    # the states' rates (U / b) b_j at trim: positive, in the realization's ratios on every panel
     assert (coupling.rate > 0).all()
-    assert coupling.rate[0] / coupling.rate[1] == pytest.approx(0.0455 / 0.3, rel=1e-12)
+    rates = unsteady.realization(lags).rates
+    assert coupling.rate[:lags] / coupling.rate[0] == pytest.approx(rates / rates[0], rel=1e-12)
 
 
 def test_aero_state_roots_are_counted_and_stable():
     held, free, sc, trim = rigid_unsteady_point()
     result = solver_fem.analyze(sc)
     row = result.trim.iloc[0]
-    # every state has its own root (3 blades x 17 panels x 2 lags), all well damped (real in the rotating
-    # frame; the cyclic ones turn at 1/rev in the fixed frame: damping (U/b) b_j / |.| ~ 0.3 at the least)
-    assert row["aero_state_roots"] == 102
-    assert 0.1 < row["aero_state_least_damping"] < 1.0
+    # every state has its own root (3 blades x 17 panels x N lags), all damped: real in the rotating frame,
+    # the cyclic ones turn at 1/rev in the fixed frame, so the least damped is the slowest lag of the root panel,
+    # rate r = (U / b) b_1, at r / |r + i Omega| (measured 0.025377 against 0.025378: the states' coupling to the
+    # structure moves it by 3e-5 relative; 1e-3 allows for it and fails on a wrong rate or a lost lag)
+    assert row["aero_state_roots"] == 3 * 17 * sc.numerics.fem.aero_lag_states
+    set_flight(free, sc, 160.0, trim.inflow_in_per_s)
+    free.set_collective(trim.collective_rad)
+    state, _ = stability_state(held, free, trim.states[0])
+    free.aero.hold_states(free.model, state)
+    slowest = free.aero.state_coupling(free.model, state).rate.min()
+    free.aero.release_states()
+    expected = slowest / math.hypot(slowest, free.omega_rad_per_s)
+    assert row["aero_state_least_damping"] == pytest.approx(expected, rel=1e-3)
     # the structural roots left in the table are the quasi-steady model's count
     quasi = solver_fem.analyze(H.at_speeds(FIG6, [160.0]))
     assert len(result.eigen) == len(quasi.eigen)

@@ -1,11 +1,12 @@
-"""solver_fem's thin-airfoil model on its own: Jones' C(k) against the exact Theodorsen function, and a
-two-dimensional pitch-plunge typical section built from solver_fem's own section loads and aerodynamic states
-against an exact flutter solution written here.
+"""solver_fem's thin-airfoil model on its own: each Wagner-function realization's C(k) against the exact
+Theodorsen function (and its indicial response against the exact Wagner function), and a two-dimensional
+pitch-plunge typical section built from solver_fem's own section loads and aerodynamic states against an exact
+flutter solution written here.
 
 The harness (`section_system`) is one panel of solver_fem.aero.LiftingLine (the production section loads,
 complex-stepped) on a rigid section with plunge h (down) and pitch theta (nose up) about an elastic axis at
 a b aft of mid-chord, the lifting line's reference point (the quarter chord) (a + 1/2) b ahead of it, plus the
-two Jones states of solver_fem.unsteady per panel; its flutter speed is where the first-order system's least
+N lagged angles of solver_fem.unsteady per panel; its flutter speed is where the first-order system's least
 damped root crosses zero. The exact reference (`flutter_reduced_speed`) is the classical k-method on
 Theodorsen's equations about the elastic axis with C(k) from Hankel functions (scipy.special.hankel2): at the
 flutter point, where the artificial damping g is zero, it is exact (the p-k and k methods agree there).
@@ -17,11 +18,15 @@ import math
 
 import numpy as np
 import pytest
+from scipy.integrate import quad
 from scipy.optimize import brentq
 from scipy.special import hankel2
 
 from solver_fem import unsteady
 from solver_fem.aero import LiftingLine, SectionMotion
+
+JONES = unsteady.realization(2)
+LAG_COUNTS = (2, 3, 4, 5, 6)
 
 SEMICHORD = 1.0          # in; with unit mass per span and omega_alpha = 1 rad/s, U / (b omega_alpha) is U
 OMEGA_ALPHA = 1.0
@@ -38,7 +43,7 @@ def theodorsen(k):
 
 def test_jones_realization_against_the_exact_lift_deficiency():
     k = np.linspace(1e-4, 2.0, 20001)
-    exact, jones = theodorsen(k), unsteady.lift_deficiency(k)
+    exact, jones = theodorsen(k), JONES.lift_deficiency(k)
     error = np.abs(jones - exact)
     magnitude = np.abs(np.abs(jones) - np.abs(exact))
     phase_deg = np.degrees(np.abs(np.angle(jones) - np.angle(exact)))
@@ -49,17 +54,71 @@ def test_jones_realization_against_the_exact_lift_deficiency():
     assert magnitude.max() < 0.0135
     assert phase_deg.max() < 1.35
     # the limits are exact by construction: C(0) = 1 (steady states: trim unchanged), C(inf) = 1/2
-    assert unsteady.lift_deficiency(0.0) == pytest.approx(1.0, abs=1e-15)
-    assert unsteady.lift_deficiency(1e9) == pytest.approx(0.5, abs=1e-8)
+    assert JONES.lift_deficiency(0.0) == pytest.approx(1.0, abs=1e-15)
+    assert JONES.lift_deficiency(1e9) == pytest.approx(0.5, abs=1e-8)
+
+
+STATED_ERRORS = {2: 0.0145, 3: 0.0044, 4: 0.0016, 5: 0.0006, 6: 0.0003}
+"""Largest |C_N(k) - C(k)| over k = 0-2, as solver_fem/unsteady.py states them."""
+
+
+def test_every_realization_converges_on_the_exact_lift_deficiency():
+    k = np.linspace(1e-4, 2.0, 20001)
+    exact = theodorsen(k)
+    errors = {}
+    for n in LAG_COUNTS:
+        wagner = unsteady.realization(n)
+        assert wagner.states_per_panel == n
+        # phi(0) = C(inf) = 1/2 and C(0) = 1 hold to the printed coefficients' 1e-10
+        assert wagner.feedthrough == pytest.approx(0.5, abs=1e-9)
+        assert wagner.lift_deficiency(0.0) == pytest.approx(1.0, abs=1e-15)
+        assert np.all(wagner.rates > 0.0)             # every lag decays: the states are stable on their own
+        errors[n] = np.abs(wagner.lift_deficiency(k) - exact).max()
+        # the stated error to its last digit (half a unit of it): a coefficient copied wrong fails
+        assert errors[n] == pytest.approx(STATED_ERRORS[n], abs=0.5 * 10 ** math.floor(math.log10(STATED_ERRORS[n])))
+    # each lag added at least halves the largest error (measured ratios 3.3, 2.8, 2.6, 2.3 from N = 2)
+    assert all(errors[n + 1] < 0.5 * errors[n] for n in LAG_COUNTS[:-1])
+    with pytest.raises(ValueError, match="7 lagged angles"):
+        unsteady.realization(7)
+
+
+def exact_wagner(s):
+    """phi(s) = (2 / pi) int_0^inf F(k) / k sin(k s) dk (F = Re C): the sine form, not the cosine form the
+    fits were made from (tools/wagner/fit.py), so this checks the fits' target too."""
+    def integrand(k):
+        return theodorsen(k).real / k
+
+    with np.errstate(all="ignore"):
+        near = quad(integrand, 1e-12, 1.0, weight="sin", wvar=s, limit=400)[0]
+        far = quad(integrand, 1.0, np.inf, weight="sin", wvar=s, limit=400)[0]
+    return 2.0 / math.pi * (near + far)
+
+
+@pytest.mark.filterwarnings("ignore::scipy.integrate.IntegrationWarning")
+def test_the_fits_follow_the_exact_wagner_function_in_time():
+    s = np.array([0.1, 1.0, 5.0, 20.0, 100.0])
+    exact = np.array([exact_wagner(x) for x in s])
+    # a few known values of Wagner's function: 0.5 at 0+, 0.6006 at s = 1 and 0.8750 at s = 10 (e.g. Bisplinghoff,
+    # Ashley and Halfman's tables give 0.60 and 0.87-0.88)
+    assert exact_wagner(1.0) == pytest.approx(0.6006, abs=1e-4)
+    assert exact_wagner(10.0) == pytest.approx(0.8750, abs=1e-4)
+    # each fit's largest time-domain error over its grid, tools/wagner/fit.py: 2.6e-3, 8.5e-4, 3.5e-4, 1.4e-4
+    bounds = {3: 2.7e-3, 4: 8.6e-4, 5: 3.5e-4, 6: 1.5e-4}
+    for n, bound in bounds.items():
+        wagner = unsteady.realization(n)
+        fitted = 1.0 - np.exp(-np.outer(s, wagner.rates)) @ wagner.amplitudes
+        assert np.abs(fitted - exact).max() < bound
 
 
 def test_the_states_realize_the_stated_transfer_function():
-    """x_j' = r_j (alpha_34 - x_j), alpha_eff = (1 - A1 - A2) alpha_34 + A . x, in harmonic motion at k, is
-    C_J(k) (b / U = 1 here)."""
-    for k in (0.0, 0.05, 0.4, 2.0):
-        rates = unsteady.state_rates(1.0)
-        lagged = rates / (1j * k + rates)               # x_j per unit alpha_34
-        assert unsteady.effective_angle(1.0, lagged) == pytest.approx(unsteady.lift_deficiency(k), abs=1e-14)
+    """x_j' = r_j (alpha_34 - x_j), alpha_eff = (1 - sum A_j) alpha_34 + A . x, in harmonic motion at k, is
+    C_N(k) (b / U = 1 here)."""
+    for n in LAG_COUNTS:
+        wagner = unsteady.realization(n)
+        for k in (0.0, 0.05, 0.4, 2.0):
+            rates = wagner.state_rates(1.0)
+            lagged = rates / (1j * k + rates)               # x_j per unit alpha_34
+            assert wagner.effective_angle(1.0, lagged) == pytest.approx(wagner.lift_deficiency(k), abs=1e-14)
 
 
 # ----- the typical section -----------------------------------------------------------------------------------
@@ -90,43 +149,44 @@ def _section_loads(line, density, speed, arm, q, qd, qdd, alpha_offset=None):
     motion = SectionMotion(thd[..., None] * axis, acceleration, thdd[..., None] * axis)
     air = -speed * c0 - velocity
     loads = line.section_loads(air, chord, normal, ones[..., None] * axis, density, motion=motion,
-                               lagged=q[..., 2:4], alpha_offset=alpha_offset)
+                               lagged=q[..., 2:], alpha_offset=alpha_offset)
     q_h = -np.sum(loads.force * n0, axis=-1)
     q_theta = np.sum(loads.moment * axis, axis=-1) + arm * np.sum(loads.force * normal, axis=-1)
     return np.stack([q_h, q_theta], axis=-1), loads.alpha_34
 
 
-def section_system(a, mu, r2, x_alpha, sigma, speed):
-    """First-order system matrix of the section with solver_fem's section loads and Jones states at a reduced
-    speed U / (b omega_alpha): y = [h, theta, h', theta', x_1, x_2]. Linearized about zero angle of attack by
-    complex steps of the production loads (configuration, rates, rate derivatives, effective angle)."""
+def section_system(a, mu, r2, x_alpha, sigma, speed, lags=2):
+    """First-order system matrix of the section with solver_fem's section loads and `lags` lagged angles at a
+    reduced speed U / (b omega_alpha): y = [h, theta, h', theta', x_1 ... x_N]. Linearized about zero angle of
+    attack by complex steps of the production loads (configuration, rates, rate derivatives, effective angle)."""
     mass, stiffness, density = section_structure(a, mu, r2, x_alpha, sigma)
     line = LiftingLine(centers_in=np.array([1.0]), widths_in=np.array([1.0]), chord_in=2 * SEMICHORD,
                        lift_slope_per_rad=2 * math.pi, drag_coefficient=0.0, unsteady=True,
-                       speed_of_sound_in_per_s=1e12)
+                       speed_of_sound_in_per_s=1e12, wagner=unsteady.realization(lags))
     arm = (a + 0.5) * SEMICHORD
     h = 1e-30
-    steps = 1j * h * np.eye(4)
-    zero4 = np.zeros((4, 4))
-    zero2 = np.zeros((4, 2))
-    # configuration perturbations carry the two lagged angles too (q[..., 2:4])
+    n_q = 2 + lags
+    steps = 1j * h * np.eye(n_q)
+    zero_q = np.zeros((n_q, n_q))
+    zero2 = np.zeros((n_q, 2))
+    # configuration perturbations carry the lagged angles too (q[..., 2:])
     q_forces, q_angle = _section_loads(line, density, speed, arm, steps, zero2, zero2)
-    v_forces, v_angle = _section_loads(line, density, speed, arm, zero4, steps[:, :2], zero2)
-    a_forces, _ = _section_loads(line, density, speed, arm, zero4, zero2, steps[:, :2])
+    v_forces, v_angle = _section_loads(line, density, speed, arm, zero_q, steps[:, :2], zero2)
+    a_forces, _ = _section_loads(line, density, speed, arm, zero_q, zero2, steps[:, :2])
     d_q, d_v, d_a = q_forces.imag.T / h, v_forces.imag.T[:, :2] / h, a_forces.imag.T[:, :2] / h
     e_q, e_v = q_angle.imag / h, v_angle.imag[:2] / h
     effective = mass - d_a
-    rates = unsteady.state_rates(speed / SEMICHORD)
-    top = np.hstack([np.zeros((2, 2)), np.eye(2), np.zeros((2, 2))])
+    rates = line.wagner.state_rates(speed / SEMICHORD)
+    top = np.hstack([np.zeros((2, 2)), np.eye(2), np.zeros((2, lags))])
     dynamics = np.linalg.solve(effective, np.hstack([-stiffness + d_q[:, :2], d_v, d_q[:, 2:]]))
     states = np.hstack([rates[:, None] * e_q[None, :2], rates[:, None] * e_v[None, :], -np.diag(rates)])
     return np.vstack([top, dynamics, states])
 
 
-def section_flutter_speed(a, mu, r2, x_alpha, sigma, low=0.5, high=6.0):
+def section_flutter_speed(a, mu, r2, x_alpha, sigma, low=0.5, high=6.0, lags=2):
     """Lowest reduced speed at which the harness's least damped root crosses to unstable (bisection on a scan)."""
     def growth(u):
-        return np.linalg.eigvals(section_system(a, mu, r2, x_alpha, sigma, u)).real.max()
+        return np.linalg.eigvals(section_system(a, mu, r2, x_alpha, sigma, u, lags)).real.max()
 
     speeds = np.linspace(low, high, 56)
     values = [growth(u) for u in speeds]
@@ -194,7 +254,7 @@ def test_section_flutter_speed(section):
     #    of Theodorsen's equations with that same C_J(k) (both exact at a harmonic flutter point) to the
     #    root finders' precision (measured 1e-15); a wrong apparent-mass term, pitch-rate arm or state
     #    coupling moves it by far more than 1e-8
-    jones = flutter_reduced_speed(**section, deficiency=unsteady.lift_deficiency)
+    jones = flutter_reduced_speed(**section, deficiency=JONES.lift_deficiency)
     assert harness == pytest.approx(jones, rel=1e-8)
     # 2. against the exact Theodorsen function the difference is the realization's: Jones' C(k) within 0.0145
     #    of C lowers these flutter speeds by 0.62 % and 0.41 % (measured: Hodges-Pierce 2.17036 against
@@ -203,3 +263,22 @@ def test_section_flutter_speed(section):
     exact = flutter_reduced_speed(**section)
     assert harness == pytest.approx(exact, rel=1e-2)
     assert harness < exact
+
+
+def test_section_flutter_speed_converges_with_the_lag_count():
+    """The Hodges-Pierce section with 3 to 6 lagged angles: each realization's flutter speed is the exact one
+    of Theodorsen's equations with that realization's C_N(k), and they close on the exact Theodorsen speed."""
+    exact = flutter_reduced_speed(**HODGES_PIERCE)
+    gaps = []
+    for n in LAG_COUNTS[1:]:
+        harness = section_flutter_speed(**HODGES_PIERCE, lags=n)
+        wagner = unsteady.realization(n)
+        # the same exactness as with Jones' two lags (the state coupling for N lags, not only for two)
+        assert harness == pytest.approx(flutter_reduced_speed(**HODGES_PIERCE, deficiency=wagner.lift_deficiency),
+                                        rel=1e-8)
+        gaps.append(abs(harness - exact) / exact)
+    # measured relative gaps for N = 3 to 6: 1.6e-3, 1.2e-3, 1.2e-4, 1.7e-4 (Jones' two lags: 6.2e-3); each at
+    # least three times closer than Jones', and five or more lags within 2e-4, the fits' C(k) error at k ~ 0.2
+    # (6e-4, 3e-4) scaled by the speed's sensitivity to C
+    assert max(gaps) < 6.2e-3 / 3
+    assert max(gaps[2:]) < 2e-4
