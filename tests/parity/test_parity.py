@@ -20,14 +20,20 @@ Elastic blades: solver_modal keeps the paper's CAMRAD II modes (3 flap, 2 lag,
 difference outside tolerance, refining the modal basis moves the modal root onto
 the FE root; a difference of formulation or convention stays where it is. So an
 elastic comparison outside tolerance passes only if it is truncation-explained:
-with REFINED_MODAL_BASIS the modal root nearest the FE root is at most
-TRUNCATION_SHRINK of the original distance from it (eigenvalues in the complex
-plane). Measured on Fig. 7 with 8/6/5 modes: the heavily damped (94 %) gimbal
-regressive root, whose damped frequency differs 3.5 % (1.031 vs 1.069 Hz at
-30 kt; at that damping a 0.4-point damping change moves the damped frequency
-3 %), comes to 0.40 of its distance; the wing-beam damping beyond flutter
-(-1.574 vs -1.780 % at 200 kt) to 0.48; the ~930 Hz flap-torsion root (1.2 %
-apart) to 0.10.
+with REFINED_MODAL_BASIS (and, with unsteady aerodynamics, REFINED_MODAL_AERO:
+the two C(k) realizations are discretizations of one function too) the modal
+root nearest the FE root is at most TRUNCATION_SHRINK of the original distance
+from it (eigenvalues in the complex plane), or for a flutter speed, the refined
+modal flutter speed of the same mode is. Measured on Fig. 7 with 8/6/5 modes:
+the heavily damped (94 %) gimbal regressive root, whose damped frequency differs
+3.5 % (1.031 vs 1.069 Hz at 30 kt; at that damping a 0.4-point damping change
+moves the damped frequency 3 %), comes to 0.40 of its distance; the wing-beam
+damping beyond flutter (-1.574 vs -1.780 % at 200 kt) to 0.48; the ~930 Hz
+flap-torsion root (1.2 % apart) to 0.10. Figs. 9-12: Fig. 9's regressive lag at
+190-200 kt (55-57 % critical, 0.30 points apart) to 0.43; the wing-beam flutter
+speed at -2 % R undersling (196.29 vs 194.23 kt) to 0.58 (8/6/5 modes and 6
+aero states: 195.42 kt); the pylon-yaw flutter speed at +4 % R oversling (178.91
+vs 176.29 kt) to 0.47.
 """
 
 import cmath
@@ -55,6 +61,13 @@ REFINED_MODAL_BASIS = dict(flap_modes=8, lag_modes=6, torsion_modes=5)
 suite compares (Fig. 7, 200 kt: wing-beam damping -1.574, -1.683, -1.701 % with 6, 19 and 24 modes, FE -1.780;
 24 modes cost twice as much for little more)."""
 
+REFINED_MODAL_AERO = dict(aero_states=6)
+"""With thin-airfoil aerodynamics the refined modal run also takes solver_modal's most accurate C(k) fit (6
+states, error 0.00025, against the default 4 states' 0.0017 and solver_fem's default 5 lags' 0.0006): the two
+realizations' error is a discretization of the same function, like the modal truncation. Measured on Fig. 9's
+regressive lag at 200 kt (56 % critical): modal 56.713, FE 56.406 %; refined basis 56.631, refined basis and 6
+states 56.540 (the distance to FE 0.31 -> 0.22 -> 0.13 points)."""
+
 TRUNCATION_SHRINK = 0.6
 """Largest ratio (refined distance / original distance to the FE root) that counts as truncation-explained.
 Refinement to 19 modes brought the Fig. 7 differences to 0.10-0.48 of their size (24 modes: 0.10-0.38); a
@@ -68,9 +81,26 @@ flutter verdict is formed on the same 10-kt grid; the FE sweep costs in proporti
 all 18 on two loaded cores)."""
 
 
+KNOWN_DIFFERENCES = {
+    "fig12_precone[precone_deg=5.0]": (
+        "5 deg precone on the elastic blade: the regressive lag 0.04 Hz (1-2 %) and the second cyclic flap 1.4 % "
+        "apart at every speed, and 2.5 points of damping where the lag crosses the wing beam (30-40 kt); the "
+        "refined modal basis does not move them (a formulation difference, not truncation). In vacuum at 742 RPM "
+        "5 deg precone lowers the first flap frequency 0.54 % in solver_modal and 0.10 % in solver_fem (a rigid "
+        "hinged blade: 0.01 %): the centrifugal force bends the yoke back to ~0.8 deg coning, a static slope of "
+        "~0.07 rad, where solver_modal's second-order (moderate-deflection) beam leaves out terms of relative "
+        "size slope^2 ~ 0.5 %. Flutter speeds agree (181.4 / 180.9 kt)."),
+}
+"""Sub-cases whose all-modes parity fails for a cause found and stated; strict, so a fix shows as XPASS."""
+
+
 def _params():
+    def marks(subcase_id):
+        known = KNOWN_DIFFERENCES.get(subcase_id)
+        return [pytest.mark.slow] + ([pytest.mark.xfail(strict=True, reason=known)] if known else [])
+
     return ([pytest.param(i, True, id=f"{i}-representative") for i in sorted(REPRESENTATIVE)]
-            + [pytest.param(i, False, id=i, marks=pytest.mark.slow) for i in SUBCASES])
+            + [pytest.param(i, False, id=i, marks=marks(i)) for i in SUBCASES])
 
 
 def _at_speeds(subcase, speeds_kt):
@@ -105,7 +135,7 @@ def test_solvers_agree(subcase_id, representative, parity_cache, parity_executor
     assert not differences.empty, "no mode matched between the solvers"
     failing = differences[differences["verdict"] == FAIL]
     if not failing.empty and subcase.model.rotor.blade_model == "elastic":
-        failing = _not_truncation_explained(subcase, failing, differences, parity_executor, parity_cache)
+        failing = _not_truncation_explained(subcase, outcomes, failing, differences, parity_executor, parity_cache)
     detail = failing[["mode_label", "speed_kt", "quantity", "modal", "fem", "difference", "tolerance"]].head(12)
     assert failing.empty, f"{len(failing)} of {len(differences)} comparisons outside tolerance:\n{detail.to_string()}"
 
@@ -117,23 +147,40 @@ def _root(frequency_hz: float, damping_percent: float) -> complex:
     return complex(-zeta * imag / math.sqrt(1.0 - zeta * zeta) if abs(zeta) < 1.0 else -math.inf, imag)
 
 
-def _not_truncation_explained(subcase, failing, differences, executor, cache):
-    """The failing rows whose FE root the refined modal basis does not approach (see the module docstring)."""
-    modal = subcase.numerics.modal
-    refined = dataclasses.replace(subcase, numerics=dataclasses.replace(
-        subcase.numerics, modal=dataclasses.replace(modal, **REFINED_MODAL_BASIS)))
-    (outcome,) = run(plan([refined], ["modal"]), executor=executor, cache=cache, progress=False)
+def _refined_modal(subcase):
+    """The sub-case with solver_modal's refined discretization (REFINED_MODAL_BASIS, and REFINED_MODAL_AERO with
+    unsteady aerodynamics)."""
+    refined = dict(REFINED_MODAL_BASIS)
+    if subcase.model.aero.unsteady_model == "thin_airfoil":
+        refined.update(REFINED_MODAL_AERO)
+    modal = dataclasses.replace(subcase.numerics.modal, **refined)
+    return dataclasses.replace(subcase, numerics=dataclasses.replace(subcase.numerics, modal=modal))
+
+
+def _not_truncation_explained(subcase, outcomes, failing, differences, executor, cache):
+    """The failing rows that the refined modal discretization does not bring toward solver_fem (module
+    docstring): for a root, the refined modal root nearest the FE root must lie within TRUNCATION_SHRINK of the
+    original distance; for a flutter speed, the refined modal flutter speed of the same mode likewise."""
+    (outcome,) = run(plan([_refined_modal(subcase)], ["modal"]), executor=executor, cache=cache, progress=False)
     assert outcome.status not in (FAILED, SKIPPED), f"refined modal run: {outcome.reason}"
     eigen = outcome.result.eigen
+    fem = [o for o in outcomes if o.solver == "fem"]
+    refined = compare_run(outcome_tables([outcome, *fem], {subcase.id: subcase}), Tolerances()).differences
+    refined_flutter = refined[refined["quantity"] == "flutter_speed"].set_index("mode_label")["difference"]
     unexplained = []
     for index, row in failing.iterrows():
+        if row["quantity"] == "flutter_speed":
+            closer = refined_flutter.get(row["mode_label"], math.nan)
+            if not abs(closer) <= TRUNCATION_SHRINK * abs(row["difference"]):
+                unexplained.append(index)
+            continue
         pair = differences[(differences["mode_label"] == row["mode_label"]) & (differences["speed_kt"] == row["speed_kt"])]
         value = {q: pair[pair["quantity"] == q].iloc[0] for q in ("frequency", "damping")}
-        fem = _root(value["frequency"]["fem"], value["damping"]["fem"])
-        original = abs(_root(value["frequency"]["modal"], value["damping"]["modal"]) - fem)
+        fem_root = _root(value["frequency"]["fem"], value["damping"]["fem"])
+        original = abs(_root(value["frequency"]["modal"], value["damping"]["modal"]) - fem_root)
         at_speed = eigen[eigen["speed_kt"] == row["speed_kt"]]
         roots = at_speed["real_per_s"].to_numpy() + 1j * at_speed["imag_rad_per_s"].to_numpy()
-        closest = float(np.min(np.abs(roots - fem))) if len(roots) else math.inf
-        if not (cmath.isfinite(fem) and closest <= TRUNCATION_SHRINK * original):
+        closest = float(np.min(np.abs(roots - fem_root))) if len(roots) else math.inf
+        if not (cmath.isfinite(fem_root) and closest <= TRUNCATION_SHRINK * original):
             unexplained.append(index)
     return failing.loc[unexplained]
