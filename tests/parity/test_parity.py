@@ -86,10 +86,13 @@ KNOWN_DIFFERENCES = {
         "5 deg precone on the elastic blade: the regressive lag 0.04 Hz (1-2 %) and the second cyclic flap 1.4 % "
         "apart at every speed, and 2.5 points of damping where the lag crosses the wing beam (30-40 kt); the "
         "refined modal basis does not move them (a formulation difference, not truncation). In vacuum at 742 RPM "
-        "5 deg precone lowers the first flap frequency 0.54 % in solver_modal and 0.10 % in solver_fem (a rigid "
-        "hinged blade: 0.01 %): the centrifugal force bends the yoke back to ~0.8 deg coning, a static slope of "
-        "~0.07 rad, where solver_modal's second-order (moderate-deflection) beam leaves out terms of relative "
-        "size slope^2 ~ 0.5 %. Flutter speeds agree (181.4 / 180.9 kt)."),
+        "5 deg precone lowers the first flap frequency 0.54 % in solver_modal and 0.11 % in solver_fem (a rigid "
+        "hinged blade: 0.01 %): the centrifugal force bends the yoke back to 0.75-0.76 deg coning (tip 3.4 in "
+        "below the coned line), and the gap follows that static deflection, not the precone: with the yoke 10x "
+        "stiffer in flap (coning 3.07 deg) the two agree to 0.06 % (-0.66 / -0.61 %), at half the rotor speed "
+        "(coning 2.11 deg) to 0.1 %. solver_modal's second-order (moderate-deflection) beam leaves out terms of "
+        "relative size slope^2 ~ 0.5 % at a 0.07-rad static slope; solver_fem's beams are geometrically exact. "
+        "Flutter speeds agree (181.4 / 180.9 kt)."),
 }
 """Sub-cases whose all-modes parity fails for a cause found and stated; strict, so a fix shows as XPASS."""
 
