@@ -48,7 +48,14 @@ def model_hash(subcase: SubCase) -> str:
     return _digest(model_dict(subcase))
 
 
-def solver_hash(subcase: SubCase, solver: str) -> str:
-    """Hash of the physical model plus one solver's numerics section ('modal' or 'fem')."""
-    numerics = getattr(subcase.numerics, solver)
-    return _digest({"model": model_hash(subcase), "solver": solver, "numerics": _canonical(numerics)})
+def solver_hash(subcase: SubCase, solver: str, numerics_section: str | None = None) -> str:
+    """Hash of the physical model plus the numerics section a solver reads: ``numerics_section``, else the one
+    named like the solver ('modal', 'fem'); a solver of another name without a section has none."""
+    numerics = numerics_of(subcase, solver, numerics_section)
+    return _digest({"model": model_hash(subcase), "solver": solver,
+                    "numerics": None if numerics is None else _canonical(numerics)})
+
+
+def numerics_of(subcase: SubCase, solver: str, numerics_section: str | None = None):
+    """The numerics dataclass a solver reads (see solver_hash), or None."""
+    return getattr(subcase.numerics, numerics_section or solver, None)

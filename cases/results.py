@@ -289,11 +289,12 @@ class Result:
 
 
 def make_result(subcase: SubCase, solver: str, eigen_rows: list[dict], trim_rows: list[dict],
-                coordinates: Sequence[str], run_time_s: float) -> Result:
-    """Assemble a Result, adding the id and stamp columns to every row."""
-    from .hashing import model_hash, solver_hash
+                coordinates: Sequence[str], run_time_s: float, numerics_section: str | None = None) -> Result:
+    """Assemble a Result, adding the id and stamp columns to every row. ``numerics_section``: the case's
+    numerics section the solver read, when it is not the one named like the solver (cases.hashing)."""
+    from .hashing import model_hash, numerics_of, solver_hash
 
-    stamp = {"model_hash": model_hash(subcase), "solver_hash": solver_hash(subcase, solver),
+    stamp = {"model_hash": model_hash(subcase), "solver_hash": solver_hash(subcase, solver, numerics_section),
              "whirlpair_version": VERSION}
     ids = {"subcase_id": subcase.id, "case_id": subcase.case_id, "sweep_parameter": subcase.sweep_parameter,
            "sweep_value": subcase.sweep_value, "solver": solver}
@@ -302,7 +303,8 @@ def make_result(subcase: SubCase, solver: str, eigen_rows: list[dict], trim_rows
         raise ValueError(f"trim rows lack required columns {missing}")
     eigen = pd.DataFrame([{**ids, **row, **stamp} for row in eigen_rows])
     trim = pd.DataFrame([{**ids, **row, **stamp} for row in trim_rows])
-    settings = dataclasses.asdict(getattr(subcase.numerics, solver))
+    numerics = numerics_of(subcase, solver, numerics_section)
+    settings = dataclasses.asdict(numerics) if numerics is not None else {}
     return Result(solver=solver, subcase_id=subcase.id, model_hash=stamp["model_hash"],
                   solver_hash=stamp["solver_hash"], eigen=eigen, trim=trim, coordinates=tuple(coordinates),
                   settings=settings, run_time_s=run_time_s)
