@@ -12,12 +12,10 @@ from cases.results import coordinate_names
 
 from .coordinates import coordinate_scales
 from .flutter import FlutterResult, flutter_speed, lowest_boundary
-from .labels import ModeCharacter, characterize, unique_labels
+from .labels import ModeCharacter, characterize, given_character, unique_labels
 from .matching import MatchSettings, match_modes
 from .tolerances import Tolerances, damping_within, flutter_speeds_agree, frequency_within, verdict
-from .tracking import ModeTracks, TrackingSettings, track_modes
-
-SOLVERS = ("modal", "fem")
+from .tracking import GIVEN_MODE, ModeTracks, TrackingSettings, track_modes, tracks_by_label
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -35,13 +33,21 @@ class SubcaseAnalysis:
 
     subcase: SubCase
     tracks: dict[str, ModeTracks]
+    """Per solver with results, in the order they are reported."""
     modes: list[Mode]
+    baseline: str | None = None
+    """The solver every other is matched against and differenced from (None: none of them has results)."""
     flutter: dict[tuple[str, str], FlutterResult] = field(default_factory=dict)
     """(mode label, solver) -> that solver's stability boundary of that mode."""
 
     @property
     def solvers(self) -> tuple[str, ...]:
-        return tuple(s for s in SOLVERS if s in self.tracks)
+        return tuple(self.tracks)
+
+    @property
+    def given_labels(self) -> tuple[str, ...]:
+        """Solvers whose results name their modes (an imported curve table): matched by label, not by shape."""
+        return tuple(s for s, t in self.tracks.items() if t.given_labels)
 
     def mode(self, label: str) -> Mode | None:
         found = [m for m in self.modes if m.label == label]
@@ -62,19 +68,25 @@ class SubcaseAnalysis:
 
 def analyze_subcase(subcase: SubCase, eigen: dict[str, pd.DataFrame],
                     tracking: TrackingSettings = TrackingSettings(),
-                    matching: MatchSettings = MatchSettings()) -> SubcaseAnalysis:
-    """Track, pair, label and find flutter speeds for the solvers present in ``eigen`` (one table each)."""
+                    matching: MatchSettings = MatchSettings(), baseline: str | None = None) -> SubcaseAnalysis:
+    """Track, pair, label and find flutter speeds for the solvers present in ``eigen`` (one table each, in the
+    order they are reported). Every solver's modes are matched to the baseline's (default: the first solver with
+    shapes); a table whose rows name their modes (column given_mode) joins the mode of that label."""
     coordinates = coordinate_names(subcase)
     scales = coordinate_scales(subcase)
-    tracks = {s: track_modes(eigen[s], coordinates, scales, tracking) for s in SOLVERS
-              if s in eigen and not eigen[s].empty}
-    pairs: list[dict[str, int]] = []
-    if len(tracks) == 2:
-        matched = match_modes(tracks["modal"], tracks["fem"], matching)
-        pairs = [{"modal": i, "fem": j} for i, j in matched]
-    for solver, solver_tracks in tracks.items():
+    tracks = {s: tracks_by_label(e, coordinates) if GIVEN_MODE in e else track_modes(e, coordinates, scales, tracking)
+              for s, e in eigen.items() if not e.empty}
+    shaped = [s for s, t in tracks.items() if not t.given_labels]
+    anchor = baseline if baseline in shaped else (shaped[0] if shaped else None)
+    groups: dict[int, dict[str, int]] = {}
+    for other in shaped:
+        if other != anchor:
+            for i, j in match_modes(tracks[anchor], tracks[other], matching):
+                groups.setdefault(i, {anchor: i})[other] = j
+    pairs = [groups[i] for i in sorted(groups)]
+    for solver in shaped:
         taken = {p[solver] for p in pairs if solver in p}
-        pairs += [{solver: t} for t in range(solver_tracks.mode_count) if t not in taken]
+        pairs += [{solver: t} for t in range(tracks[solver].mode_count) if t not in taken]
 
     rotor_speed_hz = subcase.model.operating.rotor_speed_rpm / 60.0
     characters = []
@@ -83,9 +95,11 @@ def analyze_subcase(subcase: SubCase, eigen: dict[str, pd.DataFrame],
         frequency = np.concatenate([tracks[s].frequency_hz[:, t] for s, t in pair.items()])
         characters.append(characterize(shapes, frequency, tuple(coordinates), rotor_speed_hz))
     labels = unique_labels(characters)
+    _join_by_label(tracks, labels, pairs, characters)
     modes = sorted((Mode(label=l, track=p, character=c) for l, p, c in zip(labels, pairs, characters)),
                    key=lambda m: _mean_frequency(tracks, m))
-    analysis = SubcaseAnalysis(subcase=subcase, tracks=tracks, modes=modes)
+    analysis = SubcaseAnalysis(subcase=subcase, tracks=tracks, modes=modes,
+                               baseline=baseline if baseline in tracks else anchor)
     for mode in modes:
         for solver in mode.track:
             speeds, _, damping = analysis.series(mode, solver)
@@ -93,12 +107,25 @@ def analyze_subcase(subcase: SubCase, eigen: dict[str, pd.DataFrame],
     return analysis
 
 
+def _join_by_label(tracks: dict[str, ModeTracks], labels: list[str], pairs: list[dict[str, int]],
+                   characters: list[ModeCharacter]) -> None:
+    """Add each named mode of a label-only solver to the mode of that label, or as a mode of its own."""
+    for solver, solver_tracks in tracks.items():
+        for t, label in enumerate(solver_tracks.given_labels):
+            if label in labels:
+                pairs[labels.index(label)][solver] = t
+            else:
+                labels.append(label)
+                pairs.append({solver: t})
+                characters.append(given_character(label, float(np.nanmean(solver_tracks.frequency_hz[:, t]))))
+
+
 def _mean_frequency(tracks: dict[str, ModeTracks], mode: Mode) -> float:
     return float(np.nanmean([np.nanmean(tracks[s].frequency_hz[:, t]) for s, t in mode.track.items()]))
 
 
 def labelled_eigen(analysis: SubcaseAnalysis, eigen: dict[str, pd.DataFrame]) -> pd.DataFrame:
-    """The solvers' eigen rows with the mode each root belongs to (mode_label) and whether both solvers have it."""
+    """The solvers' eigen rows with the mode each root belongs to (mode_label) and whether another solver has it."""
     parts = []
     for solver in analysis.solvers:
         table = eigen[solver].reset_index(drop=True).copy()
@@ -109,7 +136,7 @@ def labelled_eigen(analysis: SubcaseAnalysis, eigen: dict[str, pd.DataFrame]) ->
             if solver in mode.track:
                 r = rows[:, mode.track[solver]]
                 label[r[r >= 0]] = mode.label
-                matched[r[r >= 0]] = len(mode.track) == 2
+                matched[r[r >= 0]] = len(mode.track) >= 2
         table.insert(table.columns.get_loc("root") + 1, "mode_label", label)
         table.insert(table.columns.get_loc("mode_label") + 1, "matched", matched)
         parts.append(table)
@@ -123,35 +150,56 @@ def subcase_ids(subcase: SubCase) -> dict:
 
 
 def difference_rows(analysis: SubcaseAnalysis, tolerances: Tolerances) -> list[dict]:
-    """Per matched mode and common speed: frequency and damping differences (fem - modal); per mode: flutter speed."""
-    if len(analysis.solvers) < 2:
-        return []
+    """Per solver against the baseline, per mode both have and common speed: frequency and damping differences
+    (solver - baseline, each value in the column named after its solver); per such mode: the flutter speed."""
+    base = analysis.baseline
     rows: list[dict] = []
-    ids = subcase_ids(analysis.subcase)
+    for solver in analysis.solvers:
+        if solver != base:
+            rows += _differences_to_baseline(analysis, base, solver, tolerances)
+    return rows
+
+
+def _differences_to_baseline(analysis: SubcaseAnalysis, base: str, solver: str, tolerances: Tolerances) -> list[dict]:
+    rows: list[dict] = []
+    ids = {**subcase_ids(analysis.subcase), "solver": solver, "baseline": base}
     for mode in analysis.modes:
-        if len(mode.track) < 2:
+        if base not in mode.track or solver not in mode.track:
             continue
-        (vm, fm, dm), (vf, ff, df) = analysis.series(mode, "modal"), analysis.series(mode, "fem")
-        speeds, im, jf = np.intersect1d(vm, vf, return_indices=True)
-        f_pass = frequency_within(fm[im], ff[jf], tolerances)
-        d_pass = damping_within(dm[im], df[jf], tolerances)
-        mean_hz = 0.5 * (fm[im] + ff[jf])
+        speeds, fb, db, fs, ds = _common_speeds(analysis.series(mode, base), analysis.series(mode, solver),
+                                                interpolate=solver in analysis.given_labels)
+        f_pass = frequency_within(fb, fs, tolerances)
+        d_pass = damping_within(db, ds, tolerances)
+        mean_hz = 0.5 * (fb + fs)
         with np.errstate(invalid="ignore", divide="ignore"):
-            percent = np.where(mean_hz > 0, 100.0 * (ff[jf] - fm[im]) / mean_hz, np.nan)
+            percent = np.where(mean_hz > 0, 100.0 * (fs - fb) / mean_hz, np.nan)
         f_tol = np.maximum(tolerances.frequency_fraction * mean_hz, tolerances.frequency_hz)
         for k, v in enumerate(speeds):
-            base = {**ids, "mode_label": mode.label, "speed_kt": float(v)}
-            rows.append({**base, "quantity": "frequency", "unit": "Hz", "modal": fm[im][k], "fem": ff[jf][k],
-                         "difference": ff[jf][k] - fm[im][k], "difference_percent": percent[k],
+            at = {**ids, "mode_label": mode.label, "speed_kt": float(v)}
+            rows.append({**at, "quantity": "frequency", "unit": "Hz", base: fb[k], solver: fs[k],
+                         "difference": fs[k] - fb[k], "difference_percent": percent[k],
                          "tolerance": f_tol[k], "verdict": verdict(bool(f_pass[k]))})
-            rows.append({**base, "quantity": "damping", "unit": "% critical", "modal": 100 * dm[im][k],
-                         "fem": 100 * df[jf][k], "difference": 100 * (df[jf][k] - dm[im][k]),
+            rows.append({**at, "quantity": "damping", "unit": "% critical", base: 100 * db[k],
+                         solver: 100 * ds[k], "difference": 100 * (ds[k] - db[k]),
                          "difference_percent": np.nan, "tolerance": 100 * tolerances.damping_ratio,
                          "verdict": verdict(bool(d_pass[k]))})
-        modal, fem = analysis.flutter[(mode.label, "modal")], analysis.flutter[(mode.label, "fem")]
-        difference, agree = flutter_speeds_agree(modal, fem, tolerances)
+        mine, theirs = analysis.flutter[(mode.label, base)], analysis.flutter[(mode.label, solver)]
+        difference, agree = flutter_speeds_agree(mine, theirs, tolerances)
         rows.append({**ids, "mode_label": mode.label, "speed_kt": np.nan, "quantity": "flutter_speed", "unit": "kt",
-                     "modal": modal.flutter_speed_kt, "fem": fem.flutter_speed_kt, "difference": difference,
+                     base: mine.flutter_speed_kt, solver: theirs.flutter_speed_kt, "difference": difference,
                      "difference_percent": np.nan, "tolerance": tolerances.flutter_speed_kt,
-                     "verdict": verdict(agree), "modal_status": modal.status, "fem_status": fem.status})
+                     "verdict": verdict(agree), f"{base}_status": mine.status, f"{solver}_status": theirs.status})
     return rows
+
+
+def _common_speeds(baseline: tuple, other: tuple, interpolate: bool) -> tuple[np.ndarray, ...]:
+    """(speeds, baseline frequency and damping, other's) where both have the mode: the speeds both computed, or,
+    for named-mode curves (digitized or exported at speeds of their own), each of their speeds inside the
+    baseline's range with the baseline interpolated linearly there (its own speed step is the resolution)."""
+    (vb, fb, db), (vs, fs, ds) = baseline, other
+    if not interpolate:
+        speeds, ib, js = np.intersect1d(vb, vs, return_indices=True)
+        return speeds, fb[ib], db[ib], fs[js], ds[js]
+    inside = (vs >= vb.min()) & (vs <= vb.max()) if vb.size else np.zeros(vs.shape, dtype=bool)
+    speeds = vs[inside]
+    return speeds, np.interp(speeds, vb, fb), np.interp(speeds, vb, db), fs[inside], ds[inside]

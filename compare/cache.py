@@ -62,9 +62,10 @@ def source_hash(module: str) -> str:
     return digest.hexdigest()[:16]
 
 
-def cache_key(subcase: SubCase, solver: str, module: str) -> str:
+def cache_key(subcase: SubCase, solver: str, module: str, numerics_section: str | None = None) -> str:
     # `cases` code (loader, result schema) shapes every outcome too, so it enters the key beside the solver's own
-    text = "|".join((FORMAT, solver, module, solver_hash(subcase, solver), source_hash(module), source_hash("cases")))
+    text = "|".join((FORMAT, solver, module, solver_hash(subcase, solver, numerics_section), source_hash(module),
+                     source_hash("cases")))
     return hashlib.sha256(text.encode()).hexdigest()[:32]
 
 

@@ -16,6 +16,7 @@ from cases.loader import Case, SubCase
 
 from .commands import UsageError, add_engine_commands
 from .nastran_command import add_nastran_command
+from .plugin_commands import add_plugin_commands
 from .runner import Interrupted
 
 
@@ -122,7 +123,7 @@ def _validate(args: argparse.Namespace) -> int:
     return 1 if failed else 0
 
 
-LISTING_COMMANDS = ("cases", "show", "validate")
+LISTING_COMMANDS = ("cases", "show", "validate", "solvers")
 """Commands that only print: a closed pipe ends them silently (SIGPIPE's default). The engine commands keep
 Python's handling, since a worker pool's pipes break by design when Ctrl-C terminates its workers."""
 
@@ -148,6 +149,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(run=_validate)
     add_engine_commands(commands)
     add_nastran_command(commands)
+    add_plugin_commands(commands)
     return parser
 
 

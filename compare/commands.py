@@ -18,14 +18,18 @@ from typing import Iterator
 
 from cases.catalog import paper_case_paths, resolve
 from cases.loader import SubCase
+from cases.results import write_table
 
 from .cache import CacheDirError, ResultCache, default_cache_dir
+from .imported import TableImportError, imported_outcomes
 from .outputs import OutputError, Staging
-from .runner import FAILED, HAS_RESULTS, PARTIAL, SKIPPED, SOLVER_MODULES, Outcome, plan, run
-from .store import outcome_tables, read_run, status_counts, write_run
+from .runner import FAILED, HAS_RESULTS, PARTIAL, SKIPPED, Outcome, plan, run
+from .solvers import SolverNotFound
+from .store import outcome_tables, provenance, read_run, status_counts, write_run
 from .tolerances import Tolerances
 
-SOLVER_CHOICES = {"modal": ["modal"], "fem": ["fem"], "both": ["modal", "fem"]}
+DEFAULT_SOLVERS = ("modal", "fem")
+"""What `run` and `compare` run without --solver(s): the project's own pair."""
 
 DASK_CONNECT_TIMEOUT_S = 10.0
 """How long --dask-scheduler waits for the scheduler to answer before the run is refused (distributed's own
@@ -93,10 +97,35 @@ def _staging(args: argparse.Namespace, command: str, out: Path, replaces_itself:
         raise UsageError(str(exc)) from None
 
 
-def _run(args: argparse.Namespace, subcases: list[SubCase], solvers: list[str], staging: Staging) -> list[Outcome]:
+def solver_names(text: str) -> list[str]:
+    """argparse type of --solver(s): 'both' (modal,fem) or comma-separated solver names, each once."""
+    names = list(DEFAULT_SOLVERS) if text == "both" else [n.strip() for n in text.split(",") if n.strip()]
+    if not names or len(set(names)) != len(names):
+        raise argparse.ArgumentTypeError(f"expected solver names separated by commas, each once, found {text!r}")
+    return names
+
+
+def _imported(args: argparse.Namespace, subcases: list[SubCase]) -> list[tuple[str, list[Outcome]]]:
+    """(solver, outcomes) of each --imported table; a bad one is a usage error naming it."""
+    found = []
+    for path in getattr(args, "imported", None) or []:
+        try:
+            found.append(imported_outcomes(path, subcases))
+        except TableImportError as exc:
+            raise UsageError(f"--imported {exc}") from None
+    return found
+
+
+def _run(args: argparse.Namespace, subcases: list[SubCase], solvers: list[str], staging: Staging,
+         imported: list[tuple[str, list[Outcome]]] = ()) -> list[Outcome]:
+    try:
+        tasks = plan(subcases, solvers)
+    except SolverNotFound as exc:
+        raise UsageError(str(exc)) from None
     cache = _cache(args)
     with _executor(args) as executor:
-        outcomes = run(plan(subcases, solvers, SOLVER_MODULES), executor=executor, workers=args.workers, cache=cache)
+        outcomes = run(tasks, executor=executor, workers=args.workers, cache=cache)
+    outcomes += [o for _, more in imported for o in more]
     tables = outcome_tables(outcomes, {s.id: s for s in subcases})
     write_run(staging.path, tables)
     for o in outcomes:
@@ -133,17 +162,23 @@ def _tolerances(args: argparse.Namespace) -> Tolerances:
                       paper_band_kt=args.paper_band_kt, paper_band_approximate_kt=args.paper_band_approximate_kt)
 
 
-def _report(args: argparse.Namespace, tables, staging: Staging) -> int:
+def _report(args: argparse.Namespace, tables, staging: Staging, solvers: list[str] | None = None) -> int:
     """Compare the run's tables, write every table and report.html into the staging directory; the exit status."""
     from .report import summary_view, write_report  # matplotlib and scipy.optimize: only when reporting
-    from .study import compare_run, write_outputs
+    from .study import compare_run, label_matching_notes, write_outputs
 
-    comparison = compare_run(tables, _tolerances(args))
+    baseline = getattr(args, "baseline", None)
+    known = solvers or list(dict.fromkeys(tables.runs["solver"]))
+    if baseline is not None and baseline not in known:
+        raise UsageError(f"--baseline {baseline}: not a solver of this comparison (expected one of {', '.join(known)})")
+    comparison = compare_run(tables, _tolerances(args), solvers, baseline)
     write_outputs(comparison, staging.path)
     write_report(comparison, staging.path)
     view = summary_view(comparison.summary)
     if not view.empty:
         print(view.to_string(index=False, max_colwidth=40))
+    for note in label_matching_notes(comparison):
+        print(f"note: {note}")
     print(f"report: {staging.out / 'report.html'}")
     status = 0
     broken = comparison.runs[comparison.runs["status"].isin([FAILED, PARTIAL])]
@@ -174,10 +209,12 @@ def _report(args: argparse.Namespace, tables, staging: Staging) -> int:
 
 
 def _compare(args: argparse.Namespace, subcases: list[SubCase], command: str) -> int:
+    imported = _imported(args, subcases)
+    solvers = list(dict.fromkeys([*args.solvers, *(name for name, _ in imported)]))
     staging = _staging(args, command, args.out)
     try:
-        outcomes = _run(args, subcases, SOLVER_CHOICES["both"], staging)
-        status = _report(args, read_run(staging.path), staging)
+        outcomes = _run(args, subcases, [s for s in args.solvers if s not in dict(imported)], staging, imported)
+        status = _report(args, read_run(staging.path), staging, solvers)
         _publish(staging, [s.id for s in subcases])
         return max(status, _computation_status(outcomes))
     finally:
@@ -188,11 +225,24 @@ def _cmd_run(args: argparse.Namespace) -> int:
     subcases = select(args.cases, args.all)
     staging = _staging(args, "run", args.out)
     try:
-        outcomes = _run(args, subcases, SOLVER_CHOICES[args.solver], staging)
+        outcomes = _run(args, subcases, args.solver, staging)
+        _write_tracked(staging, args.solver)
         _publish(staging, [s.id for s in subcases])
         return _computation_status(outcomes)
     finally:
         staging.discard()
+
+
+def _write_tracked(staging: Staging, solvers: list[str]) -> None:
+    """The labelled eigen table and the flutter table of the solvers run: tracking, labels and flutter speeds
+    need no second solver."""
+    from .study import compare_run
+
+    tables = read_run(staging.path)
+    comparison = compare_run(tables, solvers=solvers)
+    meta = provenance(tables.runs)
+    write_table(comparison.eigen, staging.path, "eigen", meta)
+    write_table(comparison.flutter, staging.path, "flutter", meta)
 
 
 def _cmd_compare(args: argparse.Namespace) -> int:
@@ -255,6 +305,19 @@ def _execution_options(p: argparse.ArgumentParser) -> None:
                    help="run the tasks on a Dask cluster (e.g. tcp://127.0.0.1:8786) instead of local processes")
 
 
+def _comparison_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--solvers", type=solver_names, default=list(DEFAULT_SOLVERS), metavar="NAME,NAME,...",
+                   help="the installed solvers to run and compare (default modal,fem; `whirlpair solvers` lists them)")
+    p.add_argument("--imported", type=Path, action="append", metavar="FILE",
+                   help="results written by `whirlpair import`, compared as one more solver (repeatable)")
+    _baseline_option(p)
+
+
+def _baseline_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--baseline", metavar="NAME", default=None,
+                   help="the solver every other is matched to and differenced from (default: the first)")
+
+
 def _verdict_options(p: argparse.ArgumentParser) -> None:
     defaults = Tolerances()
     p.add_argument("--check", nargs="?", const="all", choices=("all", "parity", "paper"), default=None,
@@ -277,23 +340,28 @@ def _verdict_options(p: argparse.ArgumentParser) -> None:
 def add_engine_commands(commands) -> None:
     """Add run, compare, report and reproduce to the `whirlpair` subparsers."""
     case_help = "case ids (fig03_single_load_path), sub-case ids (CASE[param=value]) or .toml paths"
-    p = commands.add_parser("run", help="run one or both solvers and store their raw tables (runs, eigen, trim)")
+    p = commands.add_parser("run", help="run solvers and store their tables (runs, trim; eigen tracked and labelled; "
+                            "flutter)")
     p.add_argument("cases", nargs="*", help=case_help)
     p.add_argument("--all", action="store_true", help="every paper case")
-    p.add_argument("--solver", choices=tuple(SOLVER_CHOICES), default="both")
+    p.add_argument("--solver", type=solver_names, default=list(DEFAULT_SOLVERS), metavar="NAME[,NAME...]",
+                   help="a solver, several separated by commas, or both (modal,fem; the default)")
     _execution_options(p)
     p.set_defaults(run=_cmd_run)
-    p = commands.add_parser("compare", help="run both solvers, then write every table and report.html")
+    p = commands.add_parser("compare", help="run the solvers, then write every table and report.html")
     p.add_argument("cases", nargs="*", help=case_help)
     p.add_argument("--all", action="store_true", help="every paper case")
+    _comparison_options(p)
     _execution_options(p)
     _verdict_options(p)
     p.set_defaults(run=_cmd_compare)
     p = commands.add_parser("reproduce", help="compare every paper case the solvers support, then the report")
+    _comparison_options(p)
     _execution_options(p)
     _verdict_options(p)
     p.set_defaults(run=_cmd_reproduce)
     p = commands.add_parser("report", help="remake the tables and report.html of a run directory")
     p.add_argument("dir", type=Path, help="a directory written by `whirlpair run` or `compare`")
+    _baseline_option(p)
     _verdict_options(p)
     p.set_defaults(run=_cmd_report)

@@ -159,3 +159,28 @@ def unique_labels(characters: list[ModeCharacter]) -> list[str]:
         for rank, i in enumerate(ranked):
             labels[i] = label if rank == 0 else f"{label}_{rank + 1}"
     return labels
+
+
+WHIRL_SUFFIXES = ("progressive", "regressive", "cyclic")
+
+
+def possible_labels(coordinates: tuple[str, ...]) -> set[str]:
+    """Every label characterize can give a mode of a sub-case with these coordinates, before numbering."""
+    labels = {UNNAMED}
+    for name in coordinates:
+        family, n = coordinate_family(name)
+        labels |= {f"{family}_{w}" for w in WHIRL_SUFFIXES} if n is not None else {family}
+    return labels
+
+
+def is_possible_label(label: str, coordinates: tuple[str, ...]) -> bool:
+    """Whether compare could name a mode so (numbered duplicates _2, _3, ... included)."""
+    known = possible_labels(coordinates)
+    stem, _, number = label.rpartition("_")
+    return label in known or (stem in known and number.isdigit() and int(number) >= 2)
+
+
+def given_character(label: str, mean_frequency_hz: float) -> ModeCharacter:
+    """The character of a mode known only by the name its results gave it (no shapes to weigh)."""
+    return ModeCharacter(family=label, participation=float("nan"), whirl=None, participation_by_coordinate={},
+                         mean_frequency_hz=mean_frequency_hz)

@@ -63,7 +63,7 @@ def span_shape(analysis: SubcaseAnalysis, mode: Mode, solver: str, speed_kt: flo
     """The blade shape of a mode at the tracked speed nearest speed_kt; None without elastic-blade coordinates."""
     tracks, t = analysis.tracks[solver], mode.track[solver]
     present = tracks.present()[:, t]
-    if not present.any():
+    if not present.any() or tracks.given_labels:  # results that only name their modes have no shapes
         return None
     k = int(np.flatnonzero(present)[np.argmin(np.abs(tracks.speeds_kt[present] - speed_kt))])
     shape = tracks.shapes[k, t, :]
@@ -117,9 +117,10 @@ def rotor_modes(analysis: SubcaseAnalysis, max_per_rev: float = 3.0, followed: s
     max_per_rev whose dominant family is blade or gimbal motion, and the followed mode (its rotor part); no
     real roots."""
     ceiling = max_per_rev * analysis.subcase.model.operating.rotor_speed_rpm / 60.0
+    shaped = set(analysis.solvers) - set(analysis.given_labels)  # solvers whose results carry shapes
     chosen = []
     for mode in analysis.modes:
-        if len(mode.track) < len(analysis.solvers) or not 0.0 < mode.character.mean_frequency_hz <= ceiling:
+        if not shaped <= set(mode.track) or not 0.0 < mode.character.mean_frequency_hz <= ceiling:
             continue  # real roots (0 Hz, non-oscillating) have no whirl or shape to tell a mode by
         if mode.label == followed or not mode.character.airframe and mode.character.family != "unnamed":
             chosen.append(mode)

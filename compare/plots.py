@@ -15,9 +15,40 @@ from matplotlib.lines import Line2D  # noqa: E402
 
 from .analysis import SubcaseAnalysis  # noqa: E402
 
-LINESTYLE = {"modal": "-", "fem": "--"}
-MARKER = {"modal": "o", "fem": "x"}
-SOLVER_NAME = {"modal": "solver_modal (CAMRAD II style)", "fem": "solver_fem (RCAS style)"}
+
+class StyleByFirstUse(dict):
+    """solver -> line style or marker: the built-in pair's preset, any other solver the next unused spare on its
+    first use, so each solver of a report keeps one style throughout (spares repeat past their number)."""
+
+    def __init__(self, preset: dict, spares: list):
+        super().__init__(preset)
+        self.spares = spares
+
+    def __missing__(self, solver: str):
+        free = [s for s in self.spares if s not in self.values()] or self.spares
+        self[solver] = free[0]
+        return free[0]
+
+
+class NameOrItself(dict):
+    def __missing__(self, solver: str) -> str:
+        return solver
+
+
+LINESTYLE = StyleByFirstUse({"modal": "-", "fem": "--"}, [":", "-.", (0, (5, 1, 1, 1, 1, 1)), (0, (1, 4))])
+MARKER = StyleByFirstUse({"modal": "o", "fem": "x"}, ["^", "s", "v", "D"])
+SOLVER_NAME = NameOrItself({"modal": "solver_modal (CAMRAD II style)", "fem": "solver_fem (RCAS style)"})
+LINESTYLE_WORDS = {"-": "solid", "--": "dashed", ":": "dotted", "-.": "dash-dotted"}
+
+
+def solver_title(solver: str) -> str:
+    return SOLVER_NAME[solver]
+
+
+def style_note(solvers) -> str:
+    """'Lines: modal solid (o), fem dashed (x), mine dotted (^)': the legend of every plot in words."""
+    words = [f"{s} {LINESTYLE_WORDS.get(LINESTYLE[s], 'dashed in its own pattern')} ({MARKER[s]})" for s in solvers]
+    return "Lines: " + ", ".join(words)
 DAMPING_LIMITS_PERCENT = (-10.0, 20.0)
 """The damping axis shows at most this window: heavily damped rotor roots (30 % and more) would flatten the
 whirl-flutter modes, which live within a few percent of zero."""
@@ -76,7 +107,7 @@ def mode_plots(analysis: SubcaseAnalysis, paper_speed_kt: float | None = None, m
     unstable_high = [m for m in analysis.modes if m not in low
                      and any(analysis.flutter[(m.label, s)].unstable_in_range for s in m.track)]
     shown = low + unstable_high
-    paired = [m for m in shown if len(m.track) == len(analysis.solvers)]
+    paired = [m for m in shown if len(m.track) >= min(2, len(analysis.solvers))]
     for mode in shown:
         coloured = mode in paired[:max_legend]
         colour = MODE_COLOURS[paired.index(mode) % len(MODE_COLOURS)] if coloured else "0.75"
@@ -237,7 +268,7 @@ def rotor_wing_frequency_figure(analysis: SubcaseAnalysis, max_per_rev: float = 
     figure, ax = plt.subplots(figsize=(9.5, 5.5))
     rpm = analysis.subcase.model.operating.rotor_speed_rpm
     ceiling = max_per_rev * rpm / 60.0
-    shown = [m for m in analysis.modes if len(m.track) == len(analysis.solvers)
+    shown = [m for m in analysis.modes if len(m.track) >= min(2, len(analysis.solvers))
              and 0.0 < _mean_frequency_hz(analysis, m) <= ceiling]   # real roots (0 Hz) are not modes of the figure
     ends = []
     for i, mode in enumerate(shown):

@@ -14,9 +14,9 @@ from cases.results import VERSION
 from .mode_shapes import rotor_modes, shape_speeds
 from .paper import describe
 from .plots import (fan_plot, fan_rows, followed_mode_plots, is_fan, mode_plots, mode_shape_plot,
-                    rotor_wing_frequency_plot, trim_plot, wing_and_lag_plot)
+                    rotor_wing_frequency_plot, solver_title, style_note, trim_plot, wing_and_lag_plot)
 from .store import status_counts
-from .study import Comparison
+from .study import Comparison, label_matching_notes
 from .tolerances import FAIL, NOT_APPLICABLE, PASS
 from .trends import BEYOND_RANGE, NO_VALUE, NOT_RUN, NOT_STATED
 
@@ -35,13 +35,28 @@ img { max-width: 100%; } h2 { border-top: 2px solid #888; padding-top: 0.6em; }
 .note { color: #555; font-size: 13px; max-width: 70em; }
 """
 
-SUMMARY_COLUMNS = {
-    "subcase_id": "sub-case", "followed_mode": "followed mode",
-    "modal_flutter": "modal", "fem_flutter": "FE", "flutter_difference_kt": "FE - modal (kt)",
-    "flutter_verdict": "flutter", "parity_verdict": "parity (all modes)", "modal_lowest": "lowest, modal",
-    "fem_lowest": "lowest, FE", "paper_value": "paper", "paper_verdict_modal": "paper: modal",
-    "paper_verdict_fem": "paper: FE",
-}
+SHORT_NAME = {"modal": "modal", "fem": "FE"}
+"""How the summary heads the two built-in solvers (the paper's 'modal' and 'FE'); any other by its name."""
+
+
+def short_name(solver: str) -> str:
+    return SHORT_NAME.get(solver, solver)
+
+
+def summary_solvers(summary: pd.DataFrame) -> list[str]:
+    """The solvers of a summary table, baseline first (each has a <solver>_run column)."""
+    return [c[: -len("_run")] for c in summary.columns if c.endswith("_run")]
+
+
+def summary_columns(solvers: list[str]) -> dict[str, str]:
+    """Summary column -> its heading in the report, for these solvers (the baseline first)."""
+    base, others = short_name(solvers[0]), [short_name(s) for s in solvers[1:]]
+    difference = f"{others[0]} - {base} (kt)" if len(others) == 1 else f"largest difference from {base} (kt)"
+    return {"subcase_id": "sub-case", "followed_mode": "followed mode",
+            **{f"{s}_flutter": short_name(s) for s in solvers}, "flutter_difference_kt": difference,
+            "flutter_verdict": "flutter", "parity_verdict": "parity (all modes)",
+            **{f"{s}_lowest": f"lowest, {short_name(s)}" for s in solvers}, "paper_value": "paper",
+            **{f"paper_verdict_{s}": f"paper: {short_name(s)}" for s in solvers}}
 
 
 def _number(value, digits: int = 1) -> str:
@@ -106,7 +121,8 @@ def summary_view(summary: pd.DataFrame, notes: dict[str, int] | None = None) -> 
     if summary.empty:
         return summary
     view = summary.copy()
-    for solver in ("modal", "fem"):
+    solvers = summary_solvers(summary)
+    for solver in solvers:
         view[f"{solver}_flutter"] = [_speed(s, v, _short_run(r, notes, (i, c))) if not r.startswith(("ok", "partial"))
                                      else _speed(s, v, r) for s, v, r, i, c in
                                      zip(view[f"{solver}_status"], view[f"{solver}_flutter_speed_kt"], view[f"{solver}_run"],
@@ -116,30 +132,32 @@ def summary_view(summary: pd.DataFrame, notes: dict[str, int] | None = None) -> 
             for m, s, v, r in zip(view[f"{solver}_lowest_mode"], view[f"{solver}_lowest_status"],
                                   view[f"{solver}_lowest_kt"], view[f"{solver}_run"])]
     view["flutter_difference_kt"] = view["flutter_difference_kt"].map(lambda v: _number(v, 1))
-    return view[list(SUMMARY_COLUMNS)].rename(columns=SUMMARY_COLUMNS)
+    columns = summary_columns(solvers)
+    return view[list(columns)].rename(columns=columns)
 
 
 def _nothing_ran(summary: pd.DataFrame) -> pd.Series:
     """Sub-cases where no solver has results: they collapse to one line of the summary."""
-    return ~summary["modal_run"].str.startswith(("ok", "partial")) & ~summary["fem_run"].str.startswith(("ok", "partial"))
+    ran = [summary[f"{s}_run"].str.startswith(("ok", "partial")) for s in summary_solvers(summary)]
+    return ~np.logical_or.reduce(ran)
 
 
-def _verdict_pair(a: str, b: str) -> str:
+def _verdict_pair(*verdicts: str) -> str:
     short = {NOT_APPLICABLE: "—"}
-    return f"{short.get(a, a)} / {short.get(b, b)}"
+    return " / ".join(short.get(v, v) for v in verdicts)
 
 
-def _compact(view: pd.DataFrame) -> pd.DataFrame:
-    """The summary view in ten columns for the page: the parity verdicts (followed mode's flutter speed, all
-    modes) in one, the paper verdicts (modal, FE) in one; 'not compared' as a dash."""
-    out = view.drop(columns=[SUMMARY_COLUMNS[c] for c in ("flutter_verdict", "parity_verdict", "paper_verdict_modal",
-                                                           "paper_verdict_fem")])
-    at = list(out.columns).index(SUMMARY_COLUMNS["flutter_difference_kt"]) + 1
+def _compact(view: pd.DataFrame, solvers: list[str]) -> pd.DataFrame:
+    """The summary view for the page (ten columns for two solvers): the parity verdicts (followed mode's flutter
+    speed, all modes) in one, the paper verdicts (one per solver) in one; 'not compared' as a dash."""
+    columns = summary_columns(solvers)
+    paper = [columns[f"paper_verdict_{s}"] for s in solvers]
+    out = view.drop(columns=[columns["flutter_verdict"], columns["parity_verdict"], *paper])
+    at = list(out.columns).index(columns["flutter_difference_kt"]) + 1
     out.insert(at, "parity: flutter / all modes",
-               [_verdict_pair(a, b) for a, b in zip(view[SUMMARY_COLUMNS["flutter_verdict"]],
-                                                    view[SUMMARY_COLUMNS["parity_verdict"]])])
-    out["paper: modal / FE"] = [_verdict_pair(a, b) for a, b in zip(view[SUMMARY_COLUMNS["paper_verdict_modal"]],
-                                                                    view[SUMMARY_COLUMNS["paper_verdict_fem"]])]
+               [_verdict_pair(a, b) for a, b in zip(view[columns["flutter_verdict"]], view[columns["parity_verdict"]])])
+    out["paper: " + " / ".join(short_name(s) for s in solvers)] = [
+        _verdict_pair(*verdicts) for verdicts in zip(*(view[c] for c in paper))]
     return out
 
 
@@ -153,7 +171,7 @@ def summary_section(summary: pd.DataFrame, cases: dict | None = None) -> str:
     idle = _nothing_ran(summary)
     notes: dict[str, int] = {}
     shown = summary[~idle]
-    view = _compact(summary_view(shown, notes)) if not shown.empty else shown
+    view = _compact(summary_view(shown, notes), summary_solvers(summary)) if not shown.empty else shown
     head = "".join(f"<th>{html.escape(c)}</th>" for c in view.columns) if not view.empty else ""
     rows, case_now = [], None
     for (_, source), (_, row) in zip(shown.iterrows(), view.iterrows()):
@@ -165,7 +183,7 @@ def summary_section(summary: pd.DataFrame, cases: dict | None = None) -> str:
                         f"{html.escape(title)}</a> <span class='note'>({html.escape(case_now)})</span></td></tr>")
         cells = []
         for column, value in row.items():
-            if column == SUMMARY_COLUMNS["subcase_id"]:
+            if column == "sub-case":
                 member = source["sweep_parameter"] and f"{source['sweep_parameter']}={source['sweep_value']}"
                 value = member or "(unswept)"
             text = _number(value, 3) if isinstance(value, float) else html.escape(str(value))
@@ -181,10 +199,10 @@ def summary_section(summary: pd.DataFrame, cases: dict | None = None) -> str:
     if idle.any():
         gone = summary[idle]
         why: dict[str, list[str]] = {}
-        for row in gone.itertuples():
-            for solver in ("modal", "fem"):
-                reason = _short_reason(getattr(row, f"{solver}_run"), (row.subcase_id, row.case_id))
-                why.setdefault(f"{solver}: {reason}", []).append(row.subcase_id)
+        for _, row in gone.iterrows():
+            for solver in summary_solvers(summary):
+                reason = _short_reason(row[f"{solver}_run"], (row["subcase_id"], row["case_id"]))
+                why.setdefault(f"{solver}: {reason}", []).append(row["subcase_id"])
         parts.append(f"<p class='note'><b>{int(idle.sum())} sub-cases ran in no solver</b> "
                      f"({len(gone['case_id'].unique())} cases: {html.escape(', '.join(gone['case_id'].unique()))}). "
                      "<details><summary>which, and why</summary><ul>"
@@ -204,34 +222,35 @@ def trend_section(trends: pd.DataFrame) -> str:
     and the verdicts on sign and size; the quotation and its place in a cell of its own."""
     if trends.empty:
         return "<p class='note'>(no stated effect of the paper concerns the sub-cases of this run)</p>"
+    solvers = [c[: -len("_sign")] for c in trends.columns if c.endswith("_sign")]
     head = ["figure", "effect (sub-case: baseline → member)", "quantity", "paper", "size asked",
-            "modal", "sign", "size", "FE", "sign", "size", "the paper's words"]
+            *(h for s in solvers for h in (short_name(s), "sign", "size")), "the paper's words"]
     rows = []
-    for t in trends.itertuples():
-        members = t.member.split(" | ")
-        one_case = len({sub.split("[")[0] for sub in [t.baseline, *members]}) == 1
+    for _, t in trends.iterrows():
+        members = t['member'].split(" | ")
+        one_case = len({sub.split("[")[0] for sub in [t['baseline'], *members]}) == 1
 
         def member(sub: str) -> str:   # the sweep value within one case; the whole id across cases
             return sub.split("[", 1)[1].rstrip("]") if one_case and "[" in sub else sub
-        what = f"{member(t.baseline)} → {' | '.join(member(m) for m in members)}"
-        quantity = t.quantity.replace("_", " ") + (f" at {t.speed_kt:g} kt" if np.isfinite(t.speed_kt) else "") \
-            + f" ({t.mode})"
-        cells = [html.escape(t.figure), html.escape(what), html.escape(quantity), html.escape(t.paper),
-                 html.escape(t.size_rule)]
-        for solver in ("modal", "fem"):
-            change = getattr(t, f"{solver}_change")
-            note = getattr(t, f"{solver}_note")
-            text = f"{getattr(t, f'{solver}_baseline')} → {getattr(t, f'{solver}_member')}"
+        what = f"{member(t['baseline'])} → {' | '.join(member(m) for m in members)}"
+        quantity = t['quantity'].replace("_", " ") + (f" at {t['speed_kt']:g} kt" if np.isfinite(t['speed_kt']) else "") \
+            + f" ({t['mode']})"
+        cells = [html.escape(t['figure']), html.escape(what), html.escape(quantity), html.escape(t['paper']),
+                 html.escape(t['size_rule'])]
+        for solver in solvers:
+            change = t[f"{solver}_change"]
+            note = t[f"{solver}_note"]
+            text = f"{t[f'{solver}_baseline']} → {t[f'{solver}_member']}"
             if np.isfinite(change):
-                text += f" ({change:+.3g} {t.unit})" if t.unit == "Hz" else f" ({change:+.1f} {t.unit})"
+                text += f" ({change:+.3g} {t['unit']})" if t['unit'] == "Hz" else f" ({change:+.1f} {t['unit']})"
             if note:
                 text += f" [{note}]"
             cells.append(html.escape(text))
-            for verdict in (getattr(t, f"{solver}_sign"), getattr(t, f"{solver}_size")):
+            for verdict in (t[f"{solver}_sign"], t[f"{solver}_size"]):
                 css = VERDICT_CSS.get(verdict, "")
                 cells.append(f"<span class='{css}'>{html.escape(verdict.replace('_', ' '))}</span>" if css else
                              html.escape(verdict))
-        quote = f"“{html.escape(t.quote)}” ({html.escape(t.location)})"
+        quote = f"“{html.escape(t['quote'])}” ({html.escape(t['location'])})"
         tds = []
         for i, cell in enumerate(cells):
             css = ""
@@ -242,7 +261,7 @@ def trend_section(trends: pd.DataFrame) -> str:
         tds.append(f"<td class='quote'>{quote}</td>")
         rows.append("<tr>" + "".join(tds) + "</tr>")
     counts = {}
-    for solver in ("modal", "fem"):
+    for solver in solvers:
         for kind in ("sign", "size"):
             column = trends[f"{solver}_{kind}"]
             counts[(solver, kind)] = f"{int((column == PASS).sum())} of {int(column.isin([PASS, FAIL]).sum())}"
@@ -254,7 +273,7 @@ def trend_section(trends: pd.DataFrame) -> str:
             "no sign or no size; <i>beyond range</i>: our member is stable (unstable) over the whole range and the "
             "paper's band reaches past that end; <i>not run</i>: a solver has no results for a sub-case (never a "
             "pass). Passing: "
-            + "; ".join(f"{'modal' if s == 'modal' else 'FE'} {k} {v}" for (s, k), v in counts.items()) + ".</p>")
+            + "; ".join(f"{short_name(s)} {k} {v}" for (s, k), v in counts.items()) + ".</p>")
     return lead + "<table><tr>" + "".join(f"<th>{h}</th>" for h in head) + "</tr>" + "".join(rows) + "</table>"
 
 
@@ -339,7 +358,7 @@ def _case_section(comparison: Comparison, case_id: str, shapes: dict[str, str]) 
         parts.append(f"<img alt='followed mode' src='{followed_mode_plots(have_results, label, paper_kt)}'>")
     parts += _paper_plots(case, have_results)
     if is_fan(have_results):
-        parts.append(_fan_section(have_results))
+        parts.append(_fan_section(have_results, comparison.solvers))
         have_results = []             # one airspeed per member: the fan says it all; the tables hold the rest
     for analysis in have_results:
         parts.append(f"<h3 id='{html.escape(analysis.subcase.id)}'>{html.escape(analysis.subcase.id)}</h3>")
@@ -357,7 +376,8 @@ def _case_section(comparison: Comparison, case_id: str, shapes: dict[str, str]) 
             if not failing.empty:
                 parts.append(f"<p class='note'>{len(failing)} comparisons outside tolerance (first 15; all in "
                              "differences.csv):</p>")
-                parts.append(_table(failing[["mode_label", "speed_kt", "quantity", "modal", "fem", "difference",
+                values = [s for s in comparison.solvers if s in failing.columns]
+                parts.append(_table(failing[["mode_label", "speed_kt", "quantity", *values, "difference",
                                              "tolerance", "verdict"]].head(15)))
     members = [(a.subcase.id, a.subcase.member or a.subcase.id) for a in have_results]
     if members and not comparison.trim.empty:
@@ -373,14 +393,15 @@ def _case_section(comparison: Comparison, case_id: str, shapes: dict[str, str]) 
     return "\n".join(parts)
 
 
-def _fan_section(analyses) -> str:
+def _fan_section(analyses, solvers: tuple[str, ...]) -> str:
     rows = fan_rows(analyses)
     parts = [f"<img alt='fan diagram' src='{fan_plot(analyses)}'>"]
     if not rows.empty:
         wide = rows.pivot_table(index=["rotor_speed_rpm", "mode_label"], columns="solver", values="frequency_hz",
                                 aggfunc="first").reset_index()
-        if {"modal", "fem"} <= set(wide.columns):
-            wide["fem - modal (%)"] = 100 * (wide["fem"] - wide["modal"]) / wide["modal"]
+        base = solvers[0]
+        for other in (s for s in solvers[1:] if {base, s} <= set(wide.columns)):
+            wide[f"{other} - {base} (%)"] = 100 * (wide[other] - wide[base]) / wide[base]
         parts.append("<details><summary>collective-mode frequencies (Hz) at every rotor speed</summary>"
                      + _table(wide) + "</details>")
     return "\n".join(parts)
@@ -395,15 +416,18 @@ def write_report(comparison: Comparison, out_dir: Path) -> Path:
     index = " · ".join(f"<a href='#{html.escape(c)}'>{html.escape(comparison.cases[c].info.figure or c)}</a>"
                        for c in comparison.cases)
     body = [
-        "<h1>whirlpair: solver_modal vs solver_fem</h1>",
+        f"<h1>whirlpair: {html.escape(' vs '.join(solver_title(s) for s in comparison.solvers))}</h1>",
         f"<p class='note'>whirlpair {html.escape(VERSION)}, made {datetime.now(timezone.utc):%Y-%m-%d %H:%M UTC}. "
         f"Runs: {html.escape(counts)}. Tolerances: frequency max({100 * tol.frequency_fraction:g} %, "
         f"{tol.frequency_hz:g} Hz), damping {100 * tol.damping_ratio:g} % critical, flutter speed "
         f"{tol.flutter_speed_kt:g} kt; paper band {tol.paper_band_kt:g} kt ({tol.paper_band_approximate_kt:g} kt "
-        "for the paper's 'about' values). Modal solver solid lines, FE solver dashed. Flutter speed: the lowest "
+        f"for the paper's 'about' values). {html.escape(style_note(comparison.solvers))}. Differences are each solver "
+        f"minus {html.escape(comparison.solvers[0])}. Flutter speed: the lowest "
         "airspeed where the mode's damping goes from non-negative to negative, linearly interpolated.</p>",
         f"<p>{index} · <a href='#trends'>paper trends</a></p>",
-        "<h2>Summary</h2>", summary_section(comparison.summary, comparison.cases),
+        "<h2>Summary</h2>",
+        *(f"<p class='note'>{html.escape(note)}</p>" for note in label_matching_notes(comparison)),
+        summary_section(comparison.summary, comparison.cases),
         "<h2 id='trends'>The paper's stated effects</h2>", trend_section(comparison.trends),
         *(_case_section(comparison, c, shapes) for c in comparison.cases),
     ]

@@ -35,9 +35,11 @@ from cases.loader import SubCase
 from cases.results import Result
 
 from .cache import ResultCache, cache_key
+from .solvers import REGISTERED, module_of, solver_info, solver_modules
 
-SOLVER_MODULES = {"modal": "solver_modal", "fem": "solver_fem"}
-"""Solver name (its numerics section in a case) -> the module whose analyze(subcase) -> Result runs it."""
+SOLVER_MODULES = REGISTERED
+"""Solvers registered in this process (name -> module with analyze), over the `whirlpair.solvers` entry points:
+compare.solvers.register_solver adds one (the tests put their fake solvers here)."""
 
 OK, PARTIAL, FAILED, SKIPPED = "ok", "partial", "failed", "skipped"
 STATUSES = (OK, PARTIAL, FAILED, SKIPPED)
@@ -60,6 +62,10 @@ class Task:
     subcase: SubCase
     solver: str
     module: str
+    numerics_section: str | None = None
+    """The case's numerics section the solver reads (compare.solvers.SolverInfo); it keys the cache."""
+    version: str | None = None
+    """The solver's version, recorded with its result (None: the result's own, whirlpair's)."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -77,9 +83,12 @@ class Outcome:
     """Numerical warnings the solver raised (counted and recorded here instead of printed to the terminal)."""
 
 
-def plan(subcases: Iterable[SubCase], solvers: Sequence[str],
-         modules: Mapping[str, str] = SOLVER_MODULES) -> list[Task]:
-    return [Task(subcase=s, solver=solver, module=modules[solver]) for s in subcases for solver in solvers]
+def plan(subcases: Iterable[SubCase], solvers: Sequence[str], modules: Mapping[str, str] | None = None) -> list[Task]:
+    """One task per (sub-case, solver); ``modules`` (name -> module) defaults to every installed solver."""
+    modules = solver_modules() if modules is None else dict(modules)
+    infos = {solver: solver_info(solver, module_of(solver, modules)) for solver in solvers}
+    return [Task(subcase=s, solver=solver, module=infos[solver].module, numerics_section=infos[solver].numerics_section,
+                 version=infos[solver].version) for s in subcases for solver in solvers]
 
 
 def _warning_summary(caught: list[warnings.WarningMessage]) -> str:
@@ -142,6 +151,12 @@ def execute(task: Task) -> Outcome:
             reason = f"{type(exc).__name__}: {exc} ({os.path.basename(where.filename)}:{where.lineno})"
             return Outcome(**base, status=FAILED, reason=reason, wall_time_s=time.perf_counter() - start,
                            warnings=_warning_summary(caught))
+    if result.solver != task.solver:  # every table keys rows by the name the solver was asked for by
+        return Outcome(**base, status=FAILED, reason=f"{task.module}.analyze returned results of solver "
+                       f"'{result.solver}'; expected '{task.solver}', the name it is installed as",
+                       wall_time_s=time.perf_counter() - start, warnings=_warning_summary(caught))
+    if task.version is not None:
+        result = dataclasses.replace(result, version=task.version)
     status, reason = classify(result, task.subcase)
     return Outcome(**base, status=status, reason=reason, result=result, wall_time_s=time.perf_counter() - start,
                    warnings=_warning_summary(caught))
@@ -234,7 +249,7 @@ def run(tasks: Sequence[Task], executor: Executor | None = None, workers: int | 
             outcomes[i] = Outcome(subcase_id=task.subcase.id, solver=task.solver, status=SKIPPED,
                                   reason=f"{task.subcase.status}: {missing}")
             continue
-        key = cache_key(task.subcase, task.solver, task.module)
+        key = cache_key(task.subcase, task.solver, task.module, task.numerics_section)
         hit = None if key in pending else cache.get(key)
         if hit is not None:
             outcomes[i] = dataclasses.replace(for_subcase(hit, task.subcase), cached=True)

@@ -41,7 +41,7 @@ def outcome_tables(outcomes: Sequence[Outcome], subcases: dict[str, SubCase]) ->
             "sweep_value": sub.sweep_value, "solver": o.solver, "status": o.status, "reason": o.reason,
             "cached": o.cached, "run_time_s": result.run_time_s if result else float("nan"),
             "wall_time_s": o.wall_time_s, "case_path": str(sub.path), "model_hash": model_hash(sub),
-            "solver_hash": solver_hash(sub, o.solver),
+            "solver_hash": result.solver_hash if result else solver_hash(sub, o.solver),
             "solver_version": result.version if result else VERSION,
             "settings": json.dumps(dict(result.settings) if result else {}, default=str),
             "warnings": o.warnings,

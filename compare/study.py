@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -11,14 +12,17 @@ import pandas as pd
 from cases.loader import Case, load_case
 from cases.results import write_table
 
-from .analysis import SOLVERS, SubcaseAnalysis, analyze_subcase, difference_rows, labelled_eigen, subcase_ids
+from .analysis import SubcaseAnalysis, analyze_subcase, difference_rows, labelled_eigen, subcase_ids
 from .flutter import NO_DATA, FlutterResult
 from .paper import PaperComparison, compare_to_paper, reference_for
 from .runner import HAS_RESULTS, dropped_reason
 from .store import RunTables, provenance
 from .tolerances import FAIL, NOT_APPLICABLE, PASS, Tolerances
+from .tracking import GIVEN_MODE
 from .trends import load_trends, trend_table
 
+DEFAULT_SOLVERS = ("modal", "fem")
+"""The pair `whirlpair compare` runs when no --solvers is given; a run of one solver is reported beside it."""
 OUTPUT_TABLES = ("eigen", "trim", "flutter", "differences", "summary", "dropped", "trends")
 NOT_FOUND = "not_found"
 """Status of the followed mode in a solver that has results but no mode of that label."""
@@ -29,6 +33,8 @@ class Comparison:
     """Everything a report shows: the cases, their analyses, the run records and the output tables."""
 
     cases: dict[str, Case]
+    solvers: tuple[str, ...]
+    """The solvers reported, the baseline first: each has its columns in the summary and trends."""
     analyses: dict[str, SubcaseAnalysis]
     runs: pd.DataFrame
     tolerances: Tolerances
@@ -42,14 +48,17 @@ class Comparison:
     trends: pd.DataFrame = field(default_factory=pd.DataFrame)
     """The paper's stated effects beside both solvers' values, with sign and size verdicts (compare.trends)."""
 
+    def _paper_columns(self) -> list[str]:
+        return [f"paper_verdict_{s}" for s in self.solvers]
+
     def missing_verdicts(self, scope: str = "all") -> pd.DataFrame:
         """Summary rows where a verdict of the scope could not be formed: no parity verdict (a solver has no
         results), or a paper value that no solver's results could be held against."""
         if self.summary.empty:
             return self.summary
         no_parity = self.summary["parity_verdict"] == NOT_APPLICABLE
-        no_paper = (self.summary["paper_value"] != "") & (self.summary["paper_verdict_modal"] == NOT_APPLICABLE) \
-            & (self.summary["paper_verdict_fem"] == NOT_APPLICABLE)
+        no_paper = (self.summary["paper_value"] != "") \
+            & (self.summary[self._paper_columns()] == NOT_APPLICABLE).all(axis=1)
         chosen = {"parity": no_parity, "paper": no_paper, "all": no_parity | no_paper}[scope]
         return self.summary[chosen]
 
@@ -57,19 +66,34 @@ class Comparison:
         """How many verdicts of the scope were formed (pass or fail)."""
         if self.summary.empty:
             return 0
-        columns = {"parity": ["parity_verdict"], "paper": ["paper_verdict_modal", "paper_verdict_fem"]}
+        columns = {"parity": ["parity_verdict"], "paper": self._paper_columns()}
         chosen = columns["parity"] + columns["paper"] if scope == "all" else columns[scope]
         return int(self.summary[chosen].isin([PASS, FAIL]).to_numpy().sum())
 
     def failed_verdicts(self, scope: str = "all") -> pd.DataFrame:
         """Summary rows with a failing verdict: scope 'parity', 'paper' or 'all'."""
-        columns = {"parity": ["parity_verdict"], "paper": ["paper_verdict_modal", "paper_verdict_fem"]}
+        columns = {"parity": ["parity_verdict"], "paper": self._paper_columns()}
         chosen = columns["parity"] + columns["paper"] if scope == "all" else columns[scope]
         return self.summary[(self.summary[chosen] == FAIL).any(axis=1)]
 
 
-def compare_run(tables: RunTables, tolerances: Tolerances = Tolerances()) -> Comparison:
+def reported_solvers(runs: pd.DataFrame, solvers: Sequence[str] | None = None,
+                     baseline: str | None = None) -> tuple[str, ...]:
+    """The solvers a comparison reports, the baseline first: those asked for, else those of the run (a lone
+    solver beside the default pair, the other shown as not run)."""
+    chosen = list(solvers) if solvers else list(dict.fromkeys(runs["solver"]))
+    if not solvers and len(chosen) < 2:
+        chosen += [s for s in DEFAULT_SOLVERS if s not in chosen]
+    if baseline is not None:
+        chosen = [baseline] + [s for s in chosen if s != baseline]
+    return tuple(chosen)
+
+
+def compare_run(tables: RunTables, tolerances: Tolerances = Tolerances(), solvers: Sequence[str] | None = None,
+                baseline: str | None = None) -> Comparison:
+    """Analyze a run: ``solvers`` (default: those of the run) against ``baseline`` (default: the first)."""
     runs = tables.runs
+    solvers = reported_solvers(runs, solvers, baseline)
     cases: dict[str, Case] = {}
     for path in dict.fromkeys(runs["case_path"]):
         case = load_case(Path(path))
@@ -78,31 +102,39 @@ def compare_run(tables: RunTables, tolerances: Tolerances = Tolerances()) -> Com
     analyses: dict[str, SubcaseAnalysis] = {}
     eigen_parts = []
     for subcase_id in dict.fromkeys(runs["subcase_id"]):
-        ok = runs[(runs["subcase_id"] == subcase_id) & runs["status"].isin(HAS_RESULTS)]["solver"].tolist()
-        eigen = {s: tables.eigen[(tables.eigen["subcase_id"] == subcase_id) & (tables.eigen["solver"] == s)]
-                 for s in ok} if not tables.eigen.empty else {}
-        analyses[subcase_id] = analyze_subcase(subcases[subcase_id], eigen)
+        ran = runs[(runs["subcase_id"] == subcase_id) & runs["status"].isin(HAS_RESULTS)]["solver"].tolist()
+        ok = [s for s in solvers if s in ran]
+        eigen = {s: _eigen_of(tables.eigen, subcase_id, s) for s in ok} if not tables.eigen.empty else {}
+        analyses[subcase_id] = analyze_subcase(subcases[subcase_id], eigen, baseline=solvers[0])
         eigen_parts.append(labelled_eigen(analyses[subcase_id], eigen))
 
     flutter_rows, difference, summary = [], [], []
     for case in cases.values():
         members = [s for s in case.subcases if s.id in analyses]
-        followed = _followed_results(case, [analyses[s.id] for s in members])
+        followed = _followed_results(case, [analyses[s.id] for s in members], solvers)
         for sub in members:
             analysis = analyses[sub.id]
-            paper = _paper(case, sub.member, followed, tolerances)
+            paper = _paper(case, sub.member, followed, tolerances, solvers)
             flutter_rows += _flutter_rows(case, analysis, paper)
             rows = difference_rows(analysis, tolerances)
             difference += rows
-            summary.append(_summary_row(case, analysis, runs, rows, paper, tolerances))
+            summary.append(_summary_row(case, analysis, runs, rows, paper, solvers))
     eigen_parts = [e for e in eigen_parts if not e.empty]
     eigen = pd.concat(eigen_parts, ignore_index=True, sort=False) if eigen_parts else pd.DataFrame()
     flutter = pd.DataFrame(flutter_rows)
     return Comparison(
-        cases=cases, analyses=analyses, runs=runs, tolerances=tolerances,
+        cases=cases, solvers=solvers, analyses=analyses, runs=runs, tolerances=tolerances,
         eigen=eigen, trim=tables.trim, flutter=flutter, differences=pd.DataFrame(difference),
         summary=pd.DataFrame(summary), dropped=dropped_speeds(runs, tables, subcases),
-        trends=trend_table(load_trends(), flutter, eigen, runs))
+        trends=trend_table(load_trends(), flutter, eigen, runs, solvers))
+
+
+def _eigen_of(eigen: pd.DataFrame, subcase_id: str, solver: str) -> pd.DataFrame:
+    """One solver's rows of one sub-case; the given_mode column only for results that name their modes."""
+    rows = eigen[(eigen["subcase_id"] == subcase_id) & (eigen["solver"] == solver)]
+    if GIVEN_MODE in rows and rows[GIVEN_MODE].isna().all():
+        rows = rows.drop(columns=GIVEN_MODE)
+    return rows
 
 
 DROPPED_COLUMNS = ("subcase_id", "case_id", "solver", "speed_kt", "run_status", "reason")
@@ -145,17 +177,19 @@ def followed_result(analysis: SubcaseAnalysis, label: str | None, solver: str) -
     return analysis.flutter[(label, solver)]
 
 
-def _followed_results(case: Case, analyses: list[SubcaseAnalysis]) -> dict[str, dict[str, FlutterResult | None]]:
+def _followed_results(case: Case, analyses: list[SubcaseAnalysis],
+                      solvers: Sequence[str]) -> dict[str, dict[str, FlutterResult | None]]:
     """solver -> sweep member -> followed-mode result, for the paper's relative statements."""
     label = case.reference.followed_mode if case.reference else None
-    return {solver: {a.subcase.member: followed_result(a, label, solver) for a in analyses} for solver in SOLVERS}
+    return {solver: {a.subcase.member: followed_result(a, label, solver) for a in analyses} for solver in solvers}
 
 
-def _paper(case: Case, member: str, followed: dict, tolerances: Tolerances) -> dict[str, PaperComparison] | None:
+def _paper(case: Case, member: str, followed: dict, tolerances: Tolerances,
+           solvers: Sequence[str]) -> dict[str, PaperComparison] | None:
     ref = reference_for(case.reference, member)
     if ref is None:
         return None
-    return {solver: compare_to_paper(ref, followed[solver], tolerances) for solver in SOLVERS}
+    return {solver: compare_to_paper(ref, followed[solver], tolerances) for solver in solvers}
 
 
 def _flutter_rows(case: Case, analysis: SubcaseAnalysis, paper: dict[str, PaperComparison] | None) -> list[dict]:
@@ -191,12 +225,12 @@ def _run_state(runs: pd.DataFrame, subcase_id: str, solver: str) -> str:
 
 
 def _summary_row(case: Case, analysis: SubcaseAnalysis, runs: pd.DataFrame, differences: list[dict],
-                 paper: dict[str, PaperComparison] | None, tolerances: Tolerances) -> dict:
+                 paper: dict[str, PaperComparison] | None, solvers: Sequence[str]) -> dict:
     sub = analysis.subcase
     label = case.reference.followed_mode if case.reference else None
     row = {**subcase_ids(sub), "figure": case.info.figure, "followed_mode": label or ""}
     found = {}
-    for solver in SOLVERS:
+    for solver in solvers:
         result = followed_result(analysis, label, solver)
         found[solver] = result
         lowest_label, lowest = analysis.lowest(solver) if solver in analysis.solvers else (None, None)
@@ -208,20 +242,29 @@ def _summary_row(case: Case, analysis: SubcaseAnalysis, runs: pd.DataFrame, diff
             f"{solver}_lowest_status": lowest.status if lowest else ("stable_throughout" if result else NO_DATA),
             f"{solver}_lowest_kt": lowest.flutter_speed_kt if lowest else np.nan,
         })
-    followed_rows = [r for r in differences if r["mode_label"] == label and r["quantity"] == "flutter_speed"]
-    row["flutter_difference_kt"] = followed_rows[0]["difference"] if followed_rows else np.nan
-    row["flutter_verdict"] = followed_rows[0]["verdict"] if followed_rows else NOT_APPLICABLE
-    if len(analysis.solvers) < 2:
+    followed_rows = {r["solver"]: r for r in differences
+                     if r["mode_label"] == label and r["quantity"] == "flutter_speed"}
+    for solver in solvers[1:] if len(solvers) > 2 else ():  # beyond a pair, each solver's own difference too
+        row[f"{solver}_flutter_difference_kt"] = followed_rows[solver]["difference"] if solver in followed_rows \
+            else np.nan
+    # the largest difference from the baseline, and a verdict that passes only if every solver's passes
+    largest = max(followed_rows.values(), key=lambda r: np.nan_to_num(abs(r["difference"]), nan=np.inf),
+                  default=None)
+    row["flutter_difference_kt"] = largest["difference"] if largest else np.nan
+    verdicts = [r["verdict"] for r in followed_rows.values()]
+    row["flutter_verdict"] = (FAIL if FAIL in verdicts else PASS) if verdicts else NOT_APPLICABLE
+    compared = analysis.baseline == solvers[0] and len(analysis.solvers) >= 2
+    if not compared:
         parity = NOT_APPLICABLE
-    elif label and any(found[s].status == NOT_FOUND for s in SOLVERS):
-        parity = FAIL  # both solvers ran, but one of them has no mode by the name the paper follows
+    elif label and any(found[s] is not None and found[s].status == NOT_FOUND for s in analysis.solvers):
+        parity = FAIL  # the solvers ran, but one of them has no mode by the name the paper follows
     else:
         parity = FAIL if any(r["verdict"] == FAIL for r in differences) else PASS
     row["failed_comparisons"] = sum(r["verdict"] == FAIL for r in differences)
     row["parity_verdict"] = parity
-    row["paper_value"] = paper["modal"].text if paper else ""
-    row["paper_band_kt"] = paper["modal"].band_kt if paper else np.nan
-    for solver in SOLVERS:
+    row["paper_value"] = paper[solvers[0]].text if paper else ""
+    row["paper_band_kt"] = paper[solvers[0]].band_kt if paper else np.nan
+    for solver in solvers:
         row[f"paper_verdict_{solver}"] = paper[solver].verdict if paper else NOT_APPLICABLE
     return row
 
@@ -231,3 +274,27 @@ def write_outputs(comparison: Comparison, out_dir: Path) -> None:
     meta = {**provenance(comparison.runs), "tolerances": comparison.tolerances.__dict__}
     for name in OUTPUT_TABLES:
         write_table(getattr(comparison, name), out_dir, name, meta)
+
+
+def label_matching_notes(comparison: Comparison) -> list[str]:
+    """One line per solver whose results only name their modes: which names met a mode of the baseline (and are
+    compared), which did not; the baseline's other modes have nothing to be compared with."""
+    notes = []
+    base = comparison.solvers[0]
+    for solver in comparison.solvers:
+        given: dict[str, None] = {}
+        met: dict[str, None] = {}
+        for analysis in comparison.analyses.values():
+            if solver not in analysis.given_labels:
+                continue
+            for mode in analysis.modes:
+                if solver in mode.track:
+                    given[mode.label] = None
+                    if base in mode.track and base != solver:
+                        met[mode.label] = None
+        if given:
+            alone = [label for label in given if label not in met]
+            notes.append(f"{solver} gives {len(given)} named modes ({', '.join(given)}), matched to {base}'s by label: "
+                         f"{', '.join(met) or 'none'} compared" + (f"; {', '.join(alone)} has no {base} mode of that "
+                         "name" if alone else "") + f"; {base}'s other modes are not compared with {solver}")
+    return notes

@@ -10,6 +10,9 @@ from scipy.optimize import linear_sum_assignment
 
 from .coordinates import mac, scaled_shapes
 
+GIVEN_MODE = "given_mode"
+"""Eigen column of results that name their own modes (an imported frequency/damping table): tracks by label."""
+
 
 @dataclass(frozen=True, kw_only=True)
 class TrackingSettings:
@@ -35,6 +38,8 @@ class ModeTracks:
     row: np.ndarray
     """Index into the eigen table the tracks were built from, -1 where absent."""
     coordinates: tuple[str, ...]
+    given_labels: tuple[str, ...] = ()
+    """Per track, the mode name the results gave (label-only results, no shapes); empty when tracked by shape."""
 
     @property
     def mode_count(self) -> int:
@@ -112,3 +117,19 @@ def _arrange(members: list[dict[int, int]], speeds: np.ndarray, eigen: pd.DataFr
     track_shapes = np.where(present[..., None], shapes[row], np.nan)
     return ModeTracks(speeds_kt=speeds, frequency_hz=frequency, damping_ratio=damping, shapes=track_shapes,
                       row=row, coordinates=tuple(coordinates))
+
+
+def tracks_by_label(eigen: pd.DataFrame, coordinates: list[str]) -> ModeTracks:
+    """Tracks of results that name their modes (column given_mode): one track per name, no shapes (NaN)."""
+    eigen = eigen.reset_index(drop=True)
+    speeds = np.sort(eigen["speed_kt"].unique())
+    names = list(dict.fromkeys(eigen[GIVEN_MODE]))
+    row = np.full((len(speeds), len(names)), -1, dtype=int)
+    for r, (speed, name) in enumerate(zip(eigen["speed_kt"], eigen[GIVEN_MODE], strict=True)):
+        row[np.searchsorted(speeds, speed), names.index(name)] = r
+    present = row >= 0
+    frequency = np.where(present, eigen["frequency_hz"].to_numpy(float)[row], np.nan)
+    damping = np.where(present, eigen["damping_ratio"].to_numpy(float)[row], np.nan)
+    shapes = np.full((len(speeds), len(names), len(coordinates)), np.nan, dtype=complex)
+    return ModeTracks(speeds_kt=speeds, frequency_hz=frequency, damping_ratio=damping, shapes=shapes, row=row,
+                      coordinates=tuple(coordinates), given_labels=tuple(names))

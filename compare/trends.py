@@ -387,10 +387,9 @@ def size_rule(trend: Trend) -> str:
     return f"change within ±{trend.size_band:g} {unit} of {paper:+g} ({why})"
 
 
-TREND_COLUMNS = ("id", "figure", "quantity", "mode", "speed_kt", "baseline", "member", "paper", "size_rule",
-                 "modal_baseline", "modal_member", "modal_change", "modal_sign", "modal_size", "modal_note",
-                 "fem_baseline", "fem_member", "fem_change", "fem_sign", "fem_size", "fem_note",
-                 "unit", "quote", "location")
+TREND_COLUMNS = ("id", "figure", "quantity", "mode", "speed_kt", "baseline", "member", "paper", "size_rule")
+SOLVER_TREND_COLUMNS = ("baseline", "member", "change", "sign", "size", "note")
+"""Per solver, <solver>_<column> after TREND_COLUMNS; then unit, quote and location."""
 
 
 def trend_table(trends: list[Trend], flutter: pd.DataFrame, eigen: pd.DataFrame, runs: pd.DataFrame,
@@ -410,4 +409,5 @@ def trend_table(trends: list[Trend], flutter: pd.DataFrame, eigen: pd.DataFrame,
         for solver in solvers:
             row.update(evaluate(trend, solver, flutter, eigen, runs))
         rows.append(row)
-    return pd.DataFrame(rows, columns=list(TREND_COLUMNS))
+    per_solver = [f"{solver}_{c}" for solver in solvers for c in SOLVER_TREND_COLUMNS]
+    return pd.DataFrame(rows, columns=[*TREND_COLUMNS, *per_solver, "unit", "quote", "location"])
