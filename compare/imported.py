@@ -64,7 +64,7 @@ def import_table(path: Path, solver: str, subcases: list[SubCase]) -> pd.DataFra
     parts = []
     for subcase_id in dict.fromkeys(ids):
         sub = by_id[subcase_id]
-        rows = table[ids == subcase_id].reset_index(drop=True)
+        rows = table[ids == subcase_id]  # its index stays the file's data row, for the messages
         eigen = _curves(rows, path, sub) if "mode" in rows else _eigen(rows, path, sub)
         stamp = {"subcase_id": sub.id, "case_id": sub.case_id, "sweep_parameter": sub.sweep_parameter,
                  "sweep_value": sub.sweep_value, "solver": solver, "model_hash": model_hash(sub),
@@ -91,7 +91,8 @@ def _numbers(rows: pd.DataFrame, column: str, path: Path) -> np.ndarray:
     values = pd.to_numeric(rows[column], errors="coerce").to_numpy(float)
     bad = np.flatnonzero(~np.isfinite(values))
     if bad.size:
-        raise TableImportError(f"{path}: column '{column}' row {bad[0] + 1} is {rows[column].iloc[bad[0]]!r}; "
+        raise TableImportError(f"{path}: column '{column}' data row {rows.index[bad[0]] + 1} is "
+                               f"{rows[column].iloc[bad[0]]!r}; "
                                "expected a finite number")
     return values
 
@@ -125,24 +126,24 @@ def _curves(rows: pd.DataFrame, path: Path, sub: SubCase) -> pd.DataFrame:
     damping = _numbers(rows, damping_column, path)
     zeta = {"ratio": damping, "percent_critical": damping / 100.0, "g": damping / 2.0}[damping_unit]
     if (frequency_hz <= 0).any():
-        row = int(np.argmax(frequency_hz <= 0)) + 1
-        raise TableImportError(f"{path}: column '{frequency_column}' row {row} is not positive; expected the "
+        row = rows.index[int(np.argmax(frequency_hz <= 0))] + 1
+        raise TableImportError(f"{path}: column '{frequency_column}' data row {row} is not positive; expected the "
                                "frequency of an oscillating mode")
     if (np.abs(zeta) >= 1).any():
-        row = int(np.argmax(np.abs(zeta) >= 1))
-        raise TableImportError(f"{path}: column '{damping_column}' row {row + 1} is {damping[row]:g} "
+        at = int(np.argmax(np.abs(zeta) >= 1))
+        raise TableImportError(f"{path}: column '{damping_column}' data row {rows.index[at] + 1} is {damping[at]:g} "
                                f"({damping_unit}), at or beyond critical damping; check the unit")
-    modes = rows["mode"].astype(str).str.strip()
+    modes = rows["mode"].astype(str).str.strip().to_numpy()
     coordinates = tuple(coordinate_names(sub))
     wrong = [m for m in dict.fromkeys(modes) if not is_possible_label(m, coordinates)]
     if wrong:
         raise TableImportError(f"{path}: column 'mode' has {', '.join(repr(m) for m in wrong)}, not a mode label of "
                                f"{sub.id}; expected one of {', '.join(sorted(possible_labels(coordinates)))}")
-    repeated = pd.DataFrame({"mode": modes, "speed_kt": speed_kt}).duplicated()
+    repeated = pd.DataFrame({"mode": modes, "speed_kt": speed_kt}).duplicated().to_numpy()
     if repeated.any():
-        i = int(np.argmax(repeated.to_numpy()))
-        raise TableImportError(f"{path}: mode {modes.iloc[i]!r} is given twice at {speed_kt[i]:g} kt (row {i + 1}); "
-                               "expected one row per mode and airspeed")
+        i = int(np.argmax(repeated))
+        raise TableImportError(f"{path}: mode {modes[i]!r} is given twice at {speed_kt[i]:g} kt (data row "
+                               f"{rows.index[i] + 1}); expected one row per mode and airspeed")
     imag = 2 * math.pi * frequency_hz
     eigen = pd.DataFrame({"speed_kt": speed_kt, GIVEN_MODE: modes, "frequency_hz": frequency_hz,
                           "damping_ratio": zeta, "real_per_s": -zeta * imag / np.sqrt(1 - zeta ** 2),

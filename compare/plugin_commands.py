@@ -14,11 +14,12 @@ from .tracking import GIVEN_MODE
 
 
 def _solvers(args: argparse.Namespace) -> int:
-    infos = [solver_info(name, module) for name, module in solver_modules().items()]
+    infos = [solver_info(name, module) for name, module in sorted(solver_modules().items())]
     print(f"{'name':<10} {'version':<10} {'numerics':<10} {'module':<22} description")
     for info in infos:
+        description = info.description if len(info.description) <= 80 else info.description[:77] + "..."
         print(f"{info.name:<10} {info.version:<10} {info.numerics_section or '-':<10} {info.module:<22} "
-              f"{info.description}")
+              f"{description}")
     print(f"({len(infos)} solvers: entry points of '{ENTRY_POINT_GROUP}', or compare.solvers.register_solver)")
     return 0
 

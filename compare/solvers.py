@@ -62,11 +62,11 @@ def solver_info(name: str, module: str) -> SolverInfo:
     """Import the solver's module and read what it says about itself."""
     loaded = importlib.import_module(module)
     version = getattr(loaded, "SOLVER_VERSION", None) or _distribution_version(module)
-    doc = (loaded.__doc__ or "").strip().splitlines()
+    doc = " ".join((loaded.__doc__ or "").strip().split("\n\n")[0].split())  # the docstring's first paragraph
     sections = {f.name for f in dataclasses.fields(Numerics)}
     section = getattr(loaded, "NUMERICS_SECTION", None) or (name if name in sections else None)
     return SolverInfo(name=name, module=module, version=version, numerics_section=section,
-                      description=getattr(loaded, "DESCRIPTION", None) or (doc[0] if doc else ""))
+                      description=getattr(loaded, "DESCRIPTION", None) or doc)
 
 
 def _distribution_version(module: str) -> str:

@@ -127,6 +127,9 @@ def _one_error(capsys, *fragments) -> str:
     (lambda t: t.rename(columns={"frequency_hz": "frequency"}), ("column 'frequency' names no unit",)),
     (lambda t: t.assign(mode="wing_beam"), ("column 'mode' has 'wing_beam', not a mode label of", "pylon_pitch")),
     (lambda t: t.assign(damping_percent_critical=150.0), ("at or beyond critical damping; check the unit",)),
+    (lambda t: t.assign(frequency_hz=[*t["frequency_hz"][:3], 0.0, *t["frequency_hz"][4:]]),
+     ("column 'frequency_hz' data row 4 is not positive",)),
+    (lambda t: pd.concat([t, t.iloc[[2]]]), ("mode 'pylon_pitch' is given twice at 50 kt (data row 14)",)),
     (lambda t: t.drop(columns="mode"), ("no column 'speed_kt' (an eigen table of",)),  # no mode: the eigen schema
 ])
 def test_a_bad_table_is_one_line_naming_the_file_the_column_and_the_problem(modal_run, tmp_path, capsys, change,
