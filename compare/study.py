@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -14,6 +15,7 @@ from cases.results import write_table
 
 from .analysis import SubcaseAnalysis, analyze_subcase, difference_rows, labelled_eigen, subcase_ids
 from .flutter import NO_DATA, FlutterResult
+from .imported import IMPORTED_FROM
 from .paper import PaperComparison, compare_to_paper, reference_for
 from .runner import HAS_RESULTS, dropped_reason
 from .store import RunTables, provenance
@@ -142,10 +144,13 @@ DROPPED_COLUMNS = ("subcase_id", "case_id", "solver", "speed_kt", "run_status", 
 
 def dropped_speeds(runs: pd.DataFrame, tables: RunTables, subcases: dict) -> pd.DataFrame:
     """Every airspeed a solver was asked for and has no roots at, with its run status and why (a
-    dropped speed is a row, never silence). Skipped tasks were not asked to compute anything and have none."""
+    dropped speed is a row, never silence). Skipped tasks and imported tables were not asked to compute anything
+    and have none."""
     rows = []
     for run in runs.itertuples():
         if run.status not in (*HAS_RESULTS, "failed"):
+            continue
+        if IMPORTED_FROM in json.loads(run.settings):  # an imported table was asked for no speeds: it has its own
             continue
         eigen = tables.eigen
         have = set()

@@ -95,6 +95,8 @@ def test_curves_between_the_baselines_speeds_meet_its_interpolated_values(modal_
     assert frequency["difference"].abs().max() < 1e-9
     damping = differences[differences["quantity"] == "damping"]
     assert damping["difference"].to_numpy() == pytest.approx(DAMPING_SHIFT_PERCENT, abs=1e-9)
+    # none of the case's speeds is among the curves', and that is no dropped speed: nobody asked for them
+    assert pd.read_csv(out / "dropped.csv").empty
 
 
 def test_an_eigen_table_in_the_project_schema_is_tracked_like_a_solver(modal_run, modal, tmp_path):
