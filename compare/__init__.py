@@ -1,7 +1,8 @@
-"""compare: runs both solvers, tracks and labels modes, finds flutter speeds, diffs against tolerances, reports; the CLI.
+"""compare: runs the solvers, tracks and labels modes, finds flutter speeds, diffs against tolerances, reports; the CLI.
 
 Public API (nothing but tests and the CLI imports this package, docs/design.md):
 
+- solvers: ``register_solver``, ``solver_modules`` (the `whirlpair.solvers` entry points and registered ones);
 - running: ``plan``, ``run``, ``Task``, ``Outcome``, ``InlineExecutor``, ``ResultCache``;
 - analysis: ``analyze_subcase`` (tracking, matching, labels, flutter per solver),
   ``compare_run`` (a run's tables -> ``Comparison`` with eigen, trim, flutter,
@@ -32,8 +33,10 @@ _EXPORTS = {
     "match_modes": "matching",
     "outcome_tables": "store",
     "plan": "runner",
+    "register_solver": "solvers",
     "read_run": "store",
     "run": "runner",
+    "solver_modules": "solvers",
     "track_modes": "tracking",
     "write_outputs": "study",
     "write_report": "report",
