@@ -14,7 +14,7 @@ import sys
 from concurrent.futures import Executor
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Iterator
+from collections.abc import Iterator
 
 from cases.catalog import paper_case_paths, resolve
 from cases.loader import SubCase
@@ -168,9 +168,7 @@ def _report(args: argparse.Namespace, tables, staging: Staging, solvers: list[st
     from .study import compare_run, label_matching_notes, write_outputs
 
     baseline = getattr(args, "baseline", None)
-    known = solvers or list(dict.fromkeys(tables.runs["solver"]))
-    if baseline is not None and baseline not in known:
-        raise UsageError(f"--baseline {baseline}: not a solver of this comparison (expected one of {', '.join(known)})")
+    _check_baseline(baseline, solvers or list(dict.fromkeys(tables.runs["solver"])))
     comparison = compare_run(tables, _tolerances(args), solvers, baseline)
     write_outputs(comparison, staging.path)
     write_report(comparison, staging.path)
@@ -208,9 +206,16 @@ def _report(args: argparse.Namespace, tables, staging: Staging, solvers: list[st
     return status
 
 
+def _check_baseline(baseline: str | None, solvers: list[str]) -> None:
+    if baseline is not None and baseline not in solvers:
+        raise UsageError(f"--baseline {baseline}: not a solver of this comparison (expected one of "
+                         f"{', '.join(solvers)})")
+
+
 def _compare(args: argparse.Namespace, subcases: list[SubCase], command: str) -> int:
     imported = _imported(args, subcases)
     solvers = list(dict.fromkeys([*args.solvers, *(name for name, _ in imported)]))
+    _check_baseline(args.baseline, solvers)
     staging = _staging(args, command, args.out)
     try:
         outcomes = _run(args, subcases, [s for s in args.solvers if s not in dict(imported)], staging, imported)

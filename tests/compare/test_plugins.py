@@ -75,6 +75,14 @@ def test_an_unknown_solver_is_a_usage_error_naming_the_installed_ones(perturbed,
     assert err.startswith("error: no solver named 'nosuch'") and "perturbed" in err and len(err.splitlines()) == 1
 
 
+def test_a_baseline_outside_the_comparison_is_refused_before_computing(perturbed, tmp_path, capsys):
+    assert _main("compare", MEMBER, "--solvers", "modal,perturbed", "--baseline", "fem", "--out", tmp_path / "o",
+                 "--no-cache") == 2
+    assert "--baseline fem: not a solver of this comparison (expected one of modal, perturbed)" \
+        in capsys.readouterr().err
+    assert not (tmp_path / "o").exists()
+
+
 def test_a_plugin_reads_the_numerics_section_it_names_and_keys_the_cache_by_it(perturbed):
     (task,) = plan(resolve(MEMBER), ["perturbed"])
     assert task.numerics_section == "modal"
@@ -143,3 +151,16 @@ def test_run_with_one_solver_writes_its_tracked_labelled_eigen_and_flutter_table
     assert list(followed["mode_label"]) == ["pylon_pitch"] and list(followed["solver"]) == ["modal"]
     # solver_modal's Fig. 3 pylon mode at delta3 = -15 deg crosses in range (README status: the paper has 120 kt)
     assert followed["status"].iloc[0] == "crossing" and 100 < followed["flutter_speed_kt"].iloc[0] < 140
+
+
+def test_the_baseline_is_the_solver_every_difference_is_taken_from(perturbed, tmp_path):
+    out = tmp_path / "out"
+    assert _main("compare", MEMBER, "--solvers", "modal,perturbed", "--baseline", "perturbed", "--out", out,
+                 "--workers", 1, "--no-cache") == 0
+    differences = pd.read_csv(out / "differences.csv")
+    assert set(differences["solver"]) == {"modal"} and set(differences["baseline"]) == {"perturbed"}
+    frequency = differences[(differences["quantity"] == "frequency") & (differences["modal"] > 0)]
+    # modal - perturbed = f - 1.03 f, as a fraction of the baseline's 1.03 f: -0.03/1.03 (round-off only)
+    assert (frequency["difference"] / frequency["perturbed"]).to_numpy() == pytest.approx(-0.03 / 1.03, rel=1e-9)
+    summary = pd.read_csv(out / "summary.csv")
+    assert list(summary.columns[summary.columns.str.endswith("_run")]) == ["perturbed_run", "modal_run"]
