@@ -14,6 +14,7 @@ from cases.loader import Case, load_case
 from cases.results import write_table
 
 from .analysis import SubcaseAnalysis, analyze_subcase, difference_rows, labelled_eigen, subcase_ids
+from .campbell import campbell_table
 from .flutter import NO_DATA, FlutterResult
 from .imported import IMPORTED_FROM
 from .paper import PaperComparison, compare_to_paper, reference_for
@@ -25,7 +26,7 @@ from .trends import load_trends, trend_table
 
 DEFAULT_SOLVERS = ("modal", "fem")
 """The pair `whirlpair compare` runs when no --solvers is given; a run of one solver is reported beside it."""
-OUTPUT_TABLES = ("eigen", "trim", "flutter", "differences", "summary", "dropped", "trends")
+OUTPUT_TABLES = ("eigen", "trim", "flutter", "differences", "summary", "dropped", "trends", "campbell")
 NOT_FOUND = "not_found"
 """Status of the followed mode in a solver that has results but no mode of that label."""
 
@@ -49,6 +50,8 @@ class Comparison:
     """One row per (sub-case, solver, airspeed) asked for that has no roots: the run status and the reason."""
     trends: pd.DataFrame = field(default_factory=pd.DataFrame)
     """The paper's stated effects beside both solvers' values, with sign and size verdicts (compare.trends)."""
+    campbell: pd.DataFrame = field(default_factory=pd.DataFrame)
+    """Frequency, damping and participation per mode and operating point (compare.campbell)."""
 
     def _paper_columns(self) -> list[str]:
         return [f"paper_verdict_{s}" for s in self.solvers]
@@ -128,7 +131,8 @@ def compare_run(tables: RunTables, tolerances: Tolerances = Tolerances(), solver
         cases=cases, solvers=solvers, analyses=analyses, runs=runs, tolerances=tolerances,
         eigen=eigen, trim=tables.trim, flutter=flutter, differences=pd.DataFrame(difference),
         summary=pd.DataFrame(summary), dropped=dropped_speeds(runs, tables, subcases),
-        trends=trend_table(load_trends(), flutter, eigen, runs, solvers))
+        trends=trend_table(load_trends(), flutter, eigen, runs, solvers),
+        campbell=campbell_table(list(analyses.values())))
 
 
 def _eigen_of(eigen: pd.DataFrame, subcase_id: str, solver: str) -> pd.DataFrame:

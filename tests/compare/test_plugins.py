@@ -125,6 +125,12 @@ def test_compare_runs_tracks_caches_and_reports_the_third_solver(perturbed, tmp_
     summary = pd.read_csv(out / "summary.csv")
     assert summary.loc[0, "perturbed_run"] == "ok" and summary.loc[0, "parity_verdict"] == "fail"
     assert summary.loc[0, "perturbed_flutter_speed_kt"] == pytest.approx(summary.loc[0, "modal_flutter_speed_kt"])
+    campbell = pd.read_csv(out / "campbell.csv", keep_default_na=False)
+    shares = campbell.filter(like="participation_")
+    assert shares.sum(axis=1).to_numpy() == pytest.approx(1.0, rel=1e-12)  # shares of each row's energy
+    pylon = campbell[campbell["mode_label"] == "pylon_pitch"]
+    assert set(pylon["solver"]) == {"modal", "perturbed"} and len(pylon) == 2 * 13
+    assert (pylon.filter(like="participation_").idxmax(axis=1) == "participation_pylon_pitch").all()
     html = (out / "report.html").read_text()
     assert "whirlpair: solver_modal (CAMRAD II style) vs perturbed" in html and "perturbed dotted" in html
 
