@@ -22,7 +22,15 @@ class StyleByFirstUse(dict):
 
     def __init__(self, preset: dict, spares: list):
         super().__init__(preset)
-        self.spares = spares
+        self.preset, self.spares = dict(preset), spares
+
+    def restart(self, solvers) -> None:
+        """Forget earlier reports' solvers and give these theirs in order, so a report's styles follow only
+        its own --solvers."""
+        self.clear()
+        self.update(self.preset)
+        for solver in solvers:
+            self[solver]
 
     def __missing__(self, solver: str):
         free = [s for s in self.spares if s not in self.values()] or self.spares
@@ -39,6 +47,12 @@ LINESTYLE = StyleByFirstUse({"modal": "-", "fem": "--"}, [":", "-.", (0, (5, 1, 
 MARKER = StyleByFirstUse({"modal": "o", "fem": "x"}, ["^", "s", "v", "D"])
 SOLVER_NAME = NameOrItself({"modal": "solver_modal (CAMRAD II style)", "fem": "solver_fem (RCAS style)"})
 LINESTYLE_WORDS = {"-": "solid", "--": "dashed", ":": "dotted", "-.": "dash-dotted"}
+
+
+def assign_styles(solvers) -> None:
+    """Line styles and markers for one report's solvers, in their order."""
+    LINESTYLE.restart(solvers)
+    MARKER.restart(solvers)
 
 
 def solver_title(solver: str) -> str:

@@ -13,7 +13,7 @@ from cases.results import VERSION
 
 from .mode_shapes import rotor_modes, shape_speeds
 from .paper import describe
-from .plots import (fan_plot, fan_rows, followed_mode_plots, is_fan, mode_plots, mode_shape_plot,
+from .plots import (assign_styles, fan_plot, fan_rows, followed_mode_plots, is_fan, mode_plots, mode_shape_plot,
                     rotor_wing_frequency_plot, solver_title, style_note, trim_plot, wing_and_lag_plot)
 from .store import status_counts
 from .study import Comparison, label_matching_notes
@@ -410,6 +410,7 @@ def _fan_section(analyses, solvers: tuple[str, ...]) -> str:
 def write_report(comparison: Comparison, out_dir: Path) -> Path:
     """report.html in out_dir; returns its path."""
     out = Path(out_dir) / "report.html"
+    assign_styles(comparison.solvers)
     tol = comparison.tolerances
     counts = status_counts(comparison.runs)
     shapes = shape_subcases(comparison)
