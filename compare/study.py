@@ -262,20 +262,27 @@ def _summary_row(case: Case, analysis: SubcaseAnalysis, runs: pd.DataFrame, diff
     row["flutter_difference_kt"] = largest["difference"] if largest else np.nan
     verdicts = [r["verdict"] for r in followed_rows.values()]
     row["flutter_verdict"] = (FAIL if FAIL in verdicts else PASS) if verdicts else NOT_APPLICABLE
-    compared = analysis.baseline == solvers[0] and len(analysis.solvers) >= 2
-    if not compared:
-        parity = NOT_APPLICABLE
-    elif label and any(found[s] is not None and found[s].status == NOT_FOUND for s in analysis.solvers):
-        parity = FAIL  # the solvers ran, but one of them has no mode by the name the paper follows
-    else:
-        parity = FAIL if any(r["verdict"] == FAIL for r in differences) else PASS
     row["failed_comparisons"] = sum(r["verdict"] == FAIL for r in differences)
-    row["parity_verdict"] = parity
+    row["parity_verdict"] = _parity(analysis, solvers[0], analysis.solvers, found, label, differences)
+    for solver in solvers[1:] if len(solvers) > 2 else ():  # beyond a pair, each solver's own parity with the baseline
+        mine = [r for r in differences if r["solver"] == solver]
+        row[f"{solver}_parity_verdict"] = _parity(analysis, solvers[0], [solvers[0], solver], found, label, mine)
     row["paper_value"] = paper[solvers[0]].text if paper else ""
     row["paper_band_kt"] = paper[solvers[0]].band_kt if paper else np.nan
     for solver in solvers:
         row[f"paper_verdict_{solver}"] = paper[solver].verdict if paper else NOT_APPLICABLE
     return row
+
+
+def _parity(analysis: SubcaseAnalysis, baseline: str, solvers: Sequence[str], found: dict, label: str | None,
+            differences: list[dict]) -> str:
+    """Parity of ``solvers`` with the baseline: every comparison passes and each has the followed mode."""
+    present = [s for s in solvers if s in analysis.solvers]
+    if analysis.baseline != baseline or len(present) < 2:
+        return NOT_APPLICABLE
+    if label and any(found[s].status == NOT_FOUND for s in present):
+        return FAIL  # the solvers ran, but one of them has no mode by the name the paper follows
+    return FAIL if any(r["verdict"] == FAIL for r in differences) else PASS
 
 
 def write_outputs(comparison: Comparison, out_dir: Path) -> None:

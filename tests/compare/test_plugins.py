@@ -170,3 +170,23 @@ def test_the_baseline_is_the_solver_every_difference_is_taken_from(perturbed, tm
     assert (frequency["difference"] / frequency["perturbed"]).to_numpy() == pytest.approx(-0.03 / 1.03, rel=1e-9)
     summary = pd.read_csv(out / "summary.csv")
     assert list(summary.columns[summary.columns.str.endswith("_run")]) == ["perturbed_run", "modal_run"]
+
+
+def test_three_solvers_each_against_the_baseline_with_a_parity_verdict_of_its_own(perturbed, tmp_path, capsys):
+    # the third is solver_modal's own eigen table imported back: identical to the baseline, so it must pass
+    assert _main("run", MEMBER, "--solver", "modal", "--out", tmp_path / "modal", "--workers", 1, "--no-cache") == 0
+    eigen = pd.read_csv(tmp_path / "modal" / "eigen.csv", keep_default_na=False)
+    eigen.drop(columns=["solver", "mode_label", "matched"]).to_csv(tmp_path / "copy.csv", index=False)
+    assert _main("import", tmp_path / "copy.csv", "--case", MEMBER, "--solver", "copy", "--out",
+                 tmp_path / "copy.parquet") == 0
+    out = tmp_path / "three"
+    assert _main("compare", MEMBER, "--solvers", "modal,perturbed", "--imported", tmp_path / "copy.parquet",
+                 "--out", out, "--workers", 1, "--no-cache") == 0
+    summary = pd.read_csv(out / "summary.csv").iloc[0]
+    assert (summary["perturbed_parity_verdict"], summary["copy_parity_verdict"]) == ("fail", "pass")
+    assert summary["parity_verdict"] == "fail"  # all of them together
+    differences = pd.read_csv(out / "differences.csv")
+    assert set(differences["solver"]) == {"perturbed", "copy"} and set(differences["baseline"]) == {"modal"}
+    assert differences[differences["solver"] == "copy"]["difference"].abs().max() < 1e-9
+    html = (out / "report.html").read_text()
+    assert "paper: modal / perturbed / copy" in html and "copy dash-dotted" in html
