@@ -23,7 +23,7 @@ import re
 from dataclasses import dataclass, field
 from importlib import metadata
 from pathlib import Path
-from typing import Any, Mapping, Sequence
+from typing import Any, Callable, Iterable, Iterator, Mapping, Sequence, TypeVar
 
 import numpy as np
 import pandas as pd
@@ -109,6 +109,23 @@ class Coordinate:
 
 
 _MULTIBLADE_PART = re.compile(r"^(0|d|(\d+)([cs]))$")
+
+
+Item = TypeVar("Item")
+
+AirspeedProgress = Callable[[float], None]
+"""What a solver's ``analyze(subcase, progress=...)`` calls with each airspeed (kt) once it is done with it
+(trimmed and analyzed, or given up with its status): compare's runner advances its progress bar by it."""
+
+
+def reporting_airspeeds(items: Iterable[Item], progress: AirspeedProgress | None,
+                        speed_kt: Callable[[Item], float] = float) -> Iterator[Item]:
+    """``items`` (one per airspeed), calling ``progress(speed_kt(item))`` when the loop over them asks for the next
+    one: after the loop's body for that item, however it ended (a ``continue`` included)."""
+    for item in items:
+        yield item
+        if progress is not None:
+            progress(speed_kt(item))
 
 
 def parse_coordinate(name: str) -> Coordinate:

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import dataclasses
 import importlib
+import inspect
 import multiprocessing
 import os
 import sys
@@ -23,7 +24,7 @@ import signal
 import time
 import traceback
 import warnings
-from concurrent.futures import Executor, Future, ProcessPoolExecutor, as_completed
+from concurrent.futures import FIRST_COMPLETED, Executor, Future, ProcessPoolExecutor, wait
 from dataclasses import dataclass
 from typing import Iterable, Mapping, Sequence
 
@@ -130,8 +131,17 @@ def dropped_reason(trim_row) -> str:
     return "trim converged but no roots"
 
 
-def execute(task: Task) -> Outcome:
-    """Run one task (in a worker process): the solver's Result, or a skip or failure record.
+def reports_airspeeds(analyze) -> bool:
+    """Whether a solver's analyze takes ``progress`` (cases.results.AirspeedProgress); a plug-in need not."""
+    try:
+        return "progress" in inspect.signature(analyze).parameters
+    except (TypeError, ValueError):
+        return False
+
+
+def execute(task: Task, airspeeds=None, tag=None) -> Outcome:
+    """Run one task (in a worker process): the solver's Result, or a skip or failure record. ``airspeeds``, a
+    queue (``put``), receives ``tag`` each time the solver is done with an airspeed, if the solver reports them.
 
     BLAS runs on one thread: the solvers' matrices are small (tens to hundreds of rows), where a threaded BLAS
     only contends with the other workers (measured 3x slower for solver_modal on two busy cores)."""
@@ -141,8 +151,11 @@ def execute(task: Task) -> Outcome:
         warnings.simplefilter("always", RuntimeWarning)
         try:
             analyze = importlib.import_module(task.module).analyze
+            options = {}
+            if airspeeds is not None and reports_airspeeds(analyze):
+                options["progress"] = lambda _speed_kt: airspeeds.put(tag)
             with threadpool_limits(limits=1):
-                result = analyze(task.subcase)
+                result = analyze(task.subcase, **options)
         except UnsupportedFeature as exc:
             return Outcome(**base, status=SKIPPED, reason=str(exc), wall_time_s=time.perf_counter() - start,
                            warnings=_warning_summary(caught))
@@ -231,12 +244,41 @@ def progress_line(finished: int, total: int, outcome: Outcome, serves: int = 1) 
             f"({outcome.wall_time_s:.1f} s){shared}")
 
 
+class _Advance:
+    """The airspeed queue of an inline run: the solver runs in this process, so a report advances the bar now."""
+
+    def __init__(self, advance):
+        self.put = advance
+
+
+def _airspeed_queue(pool: Executor, advance, enabled: bool):
+    """(queue for the solvers' airspeed reports, the manager serving it or None): a bar advancing per airspeed
+    inline or in a local process pool (through a manager's queue, which pickles into the workers); none on other
+    executors (a Dask cluster's workers cannot reach this process's manager) or when no bar is shown."""
+    if not enabled:
+        return None, None
+    if isinstance(pool, InlineExecutor):
+        return _Advance(advance), None
+    if isinstance(pool, ProcessPoolExecutor):
+        manager = multiprocessing.get_context("spawn").Manager()
+        return manager.Queue(), manager
+    return None, None
+
+
+def _drain(queue, advance) -> None:
+    if queue is None or isinstance(queue, _Advance):
+        return
+    while not queue.empty():
+        advance(queue.get_nowait())
+
+
 def run(tasks: Sequence[Task], executor: Executor | None = None, workers: int | None = None,
         cache: ResultCache = ResultCache(None), progress: bool | None = None) -> list[Outcome]:
     """Outcomes of ``tasks``, in task order. An executor passed in is used and left open; one made here is shut down.
 
     Tasks with the same cache key run once. ``progress=None`` shows the bar on a terminal when more than one
-    task has to run, and otherwise (a log file, CI, a pipe: where a bar's carriage returns would be one
+    task has to run (it counts airspeeds, and advances while a task runs when the solver reports them and the
+    tasks run inline or in a local process pool), and otherwise (a log file, CI, a pipe: where a bar's carriage returns would be one
     unreadable line) prints one line per finished task to stderr (``progress_line``); ``True`` forces the
     bar, ``False`` silences both. Ctrl-C raises ``Interrupted`` once pending work is cancelled and running
     work abandoned; what finished before it is in the cache.
@@ -261,16 +303,30 @@ def run(tasks: Sequence[Task], executor: Executor | None = None, workers: int | 
         terminal = sys.stderr.isatty()
         disable = (not (terminal and len(pending) > 1)) if progress is None else not progress
         lines = progress is None and not terminal
+        airspeeds = {key: len(tasks[indices[0]].subcase.model.operating.speeds_kt) for key, indices in pending.items()}
         futures: dict[Future, str] = {}
         finished = 0
+        bar = tqdm(total=sum(airspeeds.values()), desc="whirlpair", unit="airspeed", file=sys.stderr,
+                   disable=disable)
+        reported = dict.fromkeys(pending, 0)
+
+        def advance(key: str) -> None:           # one airspeed of a task done
+            if reported[key] < airspeeds[key]:
+                reported[key] += 1
+                bar.update()
+
+        queue, manager = _airspeed_queue(pool, advance, enabled=not disable)
         try:
             for key, indices in pending.items():
-                futures[pool.submit(execute, tasks[indices[0]])] = key
-                if isinstance(pool, InlineExecutor):
+                futures[pool.submit(execute, tasks[indices[0]], queue, key)] = key
+                if isinstance(pool, InlineExecutor):     # it ran at submit: count it should Ctrl-C come now
                     finished += 1
             finished = 0
-            with tqdm(total=len(futures), desc="whirlpair", unit="run", file=sys.stderr, disable=disable) as bar:
-                for future in as_completed(futures):
+            remaining = set(futures)
+            while remaining:
+                done, remaining = wait(remaining, timeout=0.25, return_when=FIRST_COMPLETED)
+                _drain(queue, advance)
+                for future in done:
                     key = futures[future]
                     first = tasks[pending[key][0]]
                     try:
@@ -283,8 +339,10 @@ def run(tasks: Sequence[Task], executor: Executor | None = None, workers: int | 
                     for i in pending[key]:
                         outcomes[i] = for_subcase(outcome, tasks[i].subcase)
                     finished += 1
-                    bar.set_postfix_str(f"{outcome.subcase_id} {outcome.solver}", refresh=False)
-                    bar.update()
+                    bar.set_postfix_str(f"{finished}/{len(futures)} runs; {outcome.subcase_id} {outcome.solver}",
+                                        refresh=False)
+                    bar.update(airspeeds[key] - reported[key])      # a solver that reports none, or stopped early
+                    reported[key] = airspeeds[key]
                     if lines:
                         print(progress_line(finished, len(futures), outcome, len(pending[key])), file=sys.stderr,
                               flush=True)
@@ -297,6 +355,9 @@ def run(tasks: Sequence[Task], executor: Executor | None = None, workers: int | 
                     future.cancel()
             raise Interrupted(finished + (len(tasks) - sum(map(len, pending.values()))), len(tasks)) from None
         finally:
+            bar.close()
+            if manager is not None:
+                manager.shutdown()
             if own:
                 pool.shutdown()
     return outcomes

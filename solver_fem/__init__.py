@@ -17,7 +17,8 @@ import time
 import numpy as np
 
 from cases import SubCase, UnsupportedFeature
-from cases.results import ELASTIC_TRIM_COLUMNS, Result, coordinate_names, make_result, root_rows
+from cases.results import (ELASTIC_TRIM_COLUMNS, AirspeedProgress, Result, coordinate_names, make_result,
+                           reporting_airspeeds, root_rows)
 
 SOLVER = "fem"
 
@@ -68,8 +69,9 @@ def aero_state_summary(roots) -> dict:
                 aero_state_least_damping=float(damping.min()) if roots.size else float("nan"))
 
 
-def analyze(case: SubCase) -> Result:
-    """Trim and stability of one sub-case at all of its airspeeds."""
+def analyze(case: SubCase, progress: AirspeedProgress | None = None) -> Result:
+    """Trim and stability of one sub-case at all of its airspeeds; ``progress`` is called with each airspeed when
+    it is done (cases.results.AirspeedProgress)."""
     from solver_fem.fe_rotor import build_fe_rotor
     from solver_fem.stability import analyze_stability, match_floquet
     from solver_fem.trim import vacuum_equilibrium, zero_torque_trim
@@ -82,7 +84,7 @@ def analyze(case: SubCase) -> Result:
     eigen_rows, trim_rows = [], []
     period = 2.0 * math.pi / free.omega_rad_per_s
     previous = None
-    for speed in map(float, case.model.operating.speeds_kt):
+    for speed in reporting_airspeeds(map(float, case.model.operating.speeds_kt), progress):
         trim = (vacuum_equilibrium(held, case, speed) if vacuum
                 else zero_torque_trim(held, case, speed, warm=previous))
         row = _trim_row(held, case, speed, trim)

@@ -15,7 +15,8 @@ from typing import NamedTuple
 import numpy as np
 
 from cases import SubCase
-from cases.results import Result, coordinate_names, make_result, root_order, root_rows
+from cases.results import (AirspeedProgress, Result, coordinate_names, make_result, reporting_airspeeds, root_order,
+                           root_rows)
 
 from .couplings import pitch_lag_coupling
 from .damping import rotor_damping_rotating
@@ -146,8 +147,9 @@ def _elastic_trim(model: SystemModel, case: SubCase, speed: float, history, blad
     return trim_on_modes(model, case, speed, guess[:-2], start + float(guess[-2]), float(guess[-1]), blade, jacobian)
 
 
-def analyze(case: SubCase, **options) -> Result:
-    """Trim and stability of one sub-case at all of its airspeeds.
+def analyze(case: SubCase, progress: AirspeedProgress | None = None, **options) -> Result:
+    """Trim and stability of one sub-case at all of its airspeeds; ``progress`` is called with each airspeed when
+    it is done (cases.results.AirspeedProgress).
 
     ``options`` are verification set-ups only (lock_feathering, lock_pylon, aero, rotor_damping);
     the case alone defines the physics.
@@ -164,7 +166,8 @@ def analyze(case: SubCase, **options) -> Result:
     jacobian = None
     blade = model.rotor.blade
     last_speed = math.nan
-    for speed_kt, speed in zip(model.speeds_kt, model.speeds_in_per_s):
+    for speed_kt, speed in reporting_airspeeds(zip(model.speeds_kt, model.speeds_in_per_s), progress,
+                                               speed_kt=lambda pair: pair[0]):
         bases = 0
         if not abs(speed_kt - last_speed) <= CONTINUATION_KT:      # cold start: reference basis, no history
             jacobian, history, blade = None, [], model.rotor.blade

@@ -44,3 +44,46 @@ def test_progress_line_names_the_reason_of_a_skip_and_shared_results():
     assert line.endswith("(serves 2 sub-cases)") and len(line) < 200
     ok = progress_line(1, 1, Outcome(subcase_id="s", solver="modal", status=OK, wall_time_s=61.0))
     assert ok == "whirlpair: [1/1] s modal ok (61.0 s)"
+
+
+class _Terminal(io.StringIO):
+    def isatty(self) -> bool:
+        return True
+
+
+def test_both_solvers_report_each_airspeed_when_done():
+    """analyze(subcase, progress=...) calls progress once per airspeed, in order, failed trims included."""
+    import dataclasses
+
+    import solver_fem
+    import solver_modal
+
+    (subcase,) = resolve(f"{FIG03}[delta3_deg=-15]")
+    speeds = (60.0, 120.0)
+    subcase = dataclasses.replace(subcase, model=dataclasses.replace(
+        subcase.model, operating=dataclasses.replace(subcase.model.operating, speeds_kt=speeds)))
+    for solver in (solver_modal, solver_fem):
+        seen = []
+        solver.analyze(subcase, progress=seen.append)
+        assert seen == list(speeds), solver.__name__
+
+
+def test_the_bar_counts_airspeeds_and_advances_inside_a_task(fake_modules, monkeypatch):
+    """A forced bar over 4 sub-cases x 13 airspeeds (the fake solvers report none: each finished task fills its
+    share) and over one real solver_modal task, which advances it airspeed by airspeed."""
+    err = _Terminal()
+    monkeypatch.setattr(sys, "stderr", err)
+    run(plan(resolve(FIG03), ["modal"], fake_modules), workers=1, progress=True)
+    speeds = len(resolve(FIG03)[0].model.operating.speeds_kt)
+    assert f"{4 * speeds}/{4 * speeds}" in err.getvalue() and "airspeed" in err.getvalue()
+
+    from compare.runner import InlineExecutor, _airspeed_queue
+
+    advanced = []
+    queue, manager = _airspeed_queue(InlineExecutor(), advanced.append, enabled=True)
+    assert manager is None
+    from compare.runner import execute
+
+    task = plan(resolve(f"{FIG03}[delta3_deg=-15]"), ["modal"])[0]
+    outcome = execute(task, queue, "key")
+    assert outcome.status == OK and advanced == ["key"] * speeds
