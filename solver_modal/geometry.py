@@ -25,6 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from cases import SubCase, UnsupportedFeature
+from cases.schema import ModalNumerics
 from cases.constants import GRAVITY_IN_PER_S2, SLUG_PER_FT3_TO_LB_S2_PER_IN4, knots_to_in_per_s
 
 from .beam import BeamBlade, build_beam_blade
@@ -100,6 +101,10 @@ def check_supported(case: SubCase, lock_feathering: bool = False) -> None:
     if not lock_feathering and m.rotor.section_flap_inertia_lb_s2 == 0.0 \
             and m.rotor.section_chord_inertia_lb_s2 == 0.0:
         refuse.append("zero section inertias with free feathering (a massless feathering degree of freedom)")
+    unread = ModalNumerics().stability_harmonics
+    if case.numerics.modal.stability_harmonics != unread:
+        refuse.append(f"numerics.modal.stability_harmonics = {case.numerics.modal.stability_harmonics} (not read: "
+                      f"the stability analysis linearizes about the constant harmonic; leave it at {unread})")
     if refuse:
         raise UnsupportedFeature("solver_modal", case.id, "; ".join(refuse))
 

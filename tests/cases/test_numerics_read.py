@@ -1,0 +1,147 @@
+"""Every solver setting does something: each field of numerics.modal and numerics.fem, set to another valid
+value, changes its solver's result on some cheap probe case, or the solver refuses it with an error that names
+the key. The fields are taken from the schema's dataclasses, so a field added later is checked too: it is tried
+on every probe with a generic other value (a test failure then asks for it to be read, refused, or given its
+probe below)."""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+
+import pandas as pd
+import pytest
+
+import solver_fem
+import solver_modal
+from cases import CaseError, UnsupportedFeature, resolve
+from cases.schema import FemNumerics, ModalNumerics
+from cases.validate import convert, field_types
+
+SOLVERS = {"modal": (solver_modal, ModalNumerics), "fem": (solver_fem, FemNumerics)}
+
+RIGID = "fig03_single_load_path[delta3_deg=-15]"
+PROBES = {
+    # name: (sub-case, model sections replaced: {section: {field: value}}, airspeeds)
+    "rigid": (RIGID, {}, (150.0,)),
+    "two_blades": (RIGID, {"rotor": {"blade_count": 2}}, (150.0,)),      # periodic MBC even in axial flow
+    "unsteady": (RIGID, {"aero": {"unsteady_model": "thin_airfoil"}}, (150.0,)),
+    "elastic": ("fan_elastic_blade[rotor_speed_rpm=742.0]", {}, None),  # vacuum, shaft fixed, elastic blades
+}
+"""Cheap probe cases, cheapest first: an unlisted field is tried on each in turn."""
+
+WHERE = {
+    # (solver, field): (probe, other value, settings held in both runs)
+    ("modal", "trim_azimuths"): ("rigid", 3, {"trim_max_harmonic": 1}),
+    ("modal", "stability_azimuths"): ("two_blades", 4, {}),
+    ("modal", "flap_modes"): ("elastic", 2, {}),
+    ("modal", "lag_modes"): ("elastic", 1, {}),
+    ("modal", "torsion_modes"): ("elastic", 0, {}),
+    ("modal", "mode_basis"): ("elastic", "reference", {}),
+    ("modal", "beam_elements_yoke"): ("elastic", 4, {}),
+    ("modal", "beam_elements_cuff"): ("elastic", 2, {}),
+    ("modal", "beam_elements_blade"): ("elastic", 8, {}),
+    ("modal", "aero_states"): ("unsteady", 3, {}),
+    ("modal", "trim_tolerance"): ("rigid", 1e-3, {}),
+    ("modal", "trim_max_iterations"): ("rigid", 1, {}),
+    ("fem", "elements_yoke"): ("elastic", 3, {}),
+    ("fem", "elements_cuff"): ("elastic", 2, {}),
+    ("fem", "elements_blade"): ("elastic", 4, {}),
+    ("fem", "trim_steps_per_rev"): ("rigid", 48, {}),
+    ("fem", "stability_azimuths"): ("rigid", 6, {}),
+    ("fem", "floquet"): ("rigid", True, {"trim_steps_per_rev": 24}),
+    # the axial-flow predictor is periodic to 1e-13 at once: tolerances tighter than that march on (2 revs at most)
+    ("fem", "periodicity_tolerance"): ("rigid", 1e-15, {"max_trim_revolutions": 2}),
+    ("fem", "torque_tolerance_in_lb"): ("rigid", 1e-15, {"max_trim_revolutions": 2}),
+    ("fem", "max_trim_revolutions"): ("rigid", 1, {"max_trim_revolutions": 2, "periodicity_tolerance": 1e-15}),
+}
+"""Where a field matters (a mode count on an elastic blade, C(k)'s states with unsteady aerodynamics) and the
+value that shows it; other fields take generic_other_value on every probe."""
+
+STAMPS = ["model_hash", "solver_hash", "whirlpair_version"]   # the settings' own fingerprint, not a result
+
+
+def generic_other_value(field: dataclasses.Field):
+    """A valid value other than the default: the next choice, the other boolean, one more, twice as much."""
+    default, meta = field.default, field.metadata
+    if meta.get("choices"):
+        return next(c for c in meta["choices"] if c != default)
+    if isinstance(default, bool):
+        return not default
+    up, down = (default + 1, default - 1) if isinstance(default, int) else (2.0 * default, 0.5 * default)
+    too_big = (meta.get("le") is not None and up > meta["le"]) or (meta.get("lt") is not None and up >= meta["lt"])
+    return down if too_big else up
+
+
+@functools.cache
+def probe(name: str):
+    subcase_id, sections, speeds = PROBES[name]
+    (subcase,) = resolve(subcase_id)
+    model = subcase.model
+    for section, changes in sections.items():
+        model = dataclasses.replace(model, **{section: dataclasses.replace(getattr(model, section), **changes)})
+    if speeds is not None:
+        model = dataclasses.replace(model, operating=dataclasses.replace(model.operating, speeds_kt=speeds))
+    return dataclasses.replace(subcase, model=model)
+
+
+def with_numerics(subcase, solver: str, **settings):
+    cls = SOLVERS[solver][1]
+    fields = {f.name: f for f in dataclasses.fields(cls)}
+    for name, value in settings.items():      # the loader's own conversion and bounds: a value a case may hold
+        convert(field_types(cls)[name], value, f"numerics.{solver}.{name}", lambda _key: None, fields[name].metadata)
+    numerics = getattr(subcase.numerics, solver)
+    return dataclasses.replace(subcase, numerics=dataclasses.replace(
+        subcase.numerics, **{solver: dataclasses.replace(numerics, **settings)}))
+
+
+@functools.cache
+def tables(solver: str, probe_name: str, settings: tuple = ()):
+    """(eigen, trim) of one solver on one probe, without the stamp columns."""
+    result = SOLVERS[solver][0].analyze(with_numerics(probe(probe_name), solver, **dict(settings)))
+    return tuple(t.drop(columns=STAMPS, errors="ignore") for t in (result.eigen, result.trim))
+
+
+def changed(before, after) -> bool:
+    return any(not (a.shape == b.shape and list(a.columns) == list(b.columns) and a.equals(b))
+               for a, b in zip(before, after))
+
+
+CASES = [(solver, f.name) for solver, (_, cls) in SOLVERS.items() for f in dataclasses.fields(cls)]
+
+
+@pytest.mark.parametrize("solver,name", CASES, ids=[f"{s}.{n}" for s, n in CASES])
+def test_each_numerics_field_is_read_or_refused(solver, name):
+    field = {f.name: f for f in dataclasses.fields(SOLVERS[solver][1])}[name]
+    if (solver, name) in WHERE:
+        probe_name, other, held = WHERE[solver, name]
+        tries = [(probe_name, other, held)]
+    else:
+        other = generic_other_value(field)
+        tries = [(p, other, {}) for p in PROBES if not (solver == "fem" and p == "two_blades")]
+    assert other != field.default
+    key = f"numerics.{solver}.{name}"
+    for probe_name, value, held in tries:
+        before = tables(solver, probe_name, tuple(sorted(held.items())))
+        try:
+            after = tables(solver, probe_name, tuple(sorted({**held, name: value}.items())))
+        except (UnsupportedFeature, CaseError) as exc:
+            assert key in str(exc), f"{key} = {value!r} refused without naming the key: {exc}"
+            return
+        if changed(before, after):
+            return
+    pytest.fail(f"{key} = {value!r} changed nothing on the probe(s) {[t[0] for t in tries]}: read it in the "
+                f"solver, refuse a non-default value naming the key, or give this test a probe where it matters")
+
+
+def test_the_probes_are_deterministic():
+    """Two runs with the same settings agree exactly (a change above is the setting's, not round-off noise)."""
+    for solver, probe_name in (("fem", "rigid"), ("modal", "two_blades")):
+        runs = [SOLVERS[solver][0].analyze(probe(probe_name)) for _ in range(2)]
+        assert not changed((runs[0].eigen, runs[0].trim), (runs[1].eigen, runs[1].trim))
+
+
+def test_tables_compare_whole_frames():
+    frame = pd.DataFrame({"a": [1.0, 2.0]})
+    assert changed((frame, frame), (frame, frame.assign(a=[1.0, 2.0 + 1e-15])))
+    assert not changed((frame, frame), (frame.copy(), frame.copy()))
