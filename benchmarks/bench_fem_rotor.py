@@ -76,7 +76,8 @@ def main():
         return
 
     _, seconds, revolutions = sweep_member(FIG7)
-    print(f"{FIG7} sweep (18 speeds, warm starts) on one process: {seconds:.2f} s, revolutions {sorted(set(revolutions))}")
+    print(f"{FIG7} sweep (18 speeds, warm starts) on one process: {seconds:.2f} s, "
+          f"revolutions {sorted(set(revolutions))}")
 
     if not args.skip_rigid:
         members = [s.id for s in resolve("fig03_single_load_path")]

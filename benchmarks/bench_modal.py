@@ -12,6 +12,7 @@ for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
 
 import argparse
 import cProfile
+import functools
 import pstats
 import statistics
 import time
@@ -73,23 +74,25 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--repeats", type=int, default=15)
     parser.add_argument("--speed-kt", type=float, default=120.0)
-    parser.add_argument("--profile", action="store_true", help="print where the elastic operating point spends its time")
+    parser.add_argument("--profile", action="store_true",
+                        help="print where the elastic operating point spends its time")
     args = parser.parse_args()
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     print(f"{os.cpu_count()} cpus visible, BLAS threads 1, load average {load:.2f}; medians: wall clock / process CPU")
     for name in (RIGID, ELASTIC, UNSTEADY):
         subcase, one_point = point_function(name, args.speed_kt)
         point = _median_time(one_point, args.repeats)
-        sweep = _median_time(lambda: solver_modal.analyze(subcase), max(3, args.repeats // 5))
+        sweep = _median_time(functools.partial(solver_modal.analyze, subcase), max(3, args.repeats // 5))
         n = len(subcase.model.operating.speeds_kt)
         point_target, sweep_target = TARGETS[name]
-        targets = (f" (target <= {point_target:g} ms)", f" (target <= {sweep_target:g} s)") if point_target else ("", "")
+        targets = ((f" (target <= {point_target:g} ms)", f" (target <= {sweep_target:g} s)") if point_target
+                   else ("", ""))
         print(f"{name}: one operating point at {args.speed_kt:g} kt {point[0] * 1e3:7.1f} / {point[1] * 1e3:7.1f} ms"
               f"{targets[0]}; {n}-speed sweep {sweep[0]:6.3f} / {sweep[1]:6.3f} s = "
               f"{sweep[0] / n * 1e3:.1f} ms per speed{targets[1]}")
         if args.profile and name == ELASTIC:
             profile = cProfile.Profile()
-            profile.runcall(lambda: solver_modal.analyze(subcase))
+            profile.runcall(solver_modal.analyze, subcase)
             pstats.Stats(profile).sort_stats("cumulative").print_stats(25)
 
 

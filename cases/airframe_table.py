@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import json
 import tomllib
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Sequence
 
 from .errors import CaseError
 from .schema import AirframeMode
@@ -25,9 +25,11 @@ def read_modes(path: Path) -> tuple[AirframeMode, ...]:
         raise CaseError(path, None, f"not valid TOML: {exc}") from None
     unknown = set(data) - {"mode", "source", "units", "generalized_mass_lb_in_s2"}
     if unknown:
-        raise CaseError(path, sorted(unknown)[0], "unknown key; expected mode, source, units, generalized_mass_lb_in_s2")
+        raise CaseError(path, sorted(unknown)[0],
+                        "unknown key; expected mode, source, units, generalized_mass_lb_in_s2")
     if data.get("generalized_mass_lb_in_s2", 1.0) != 1.0:
-        raise CaseError(path, "generalized_mass_lb_in_s2", "modes must be normalized to unit generalized mass (Table 3)")
+        raise CaseError(path, "generalized_mass_lb_in_s2",
+                        "modes must be normalized to unit generalized mass (Table 3)")
     raw = data.get("mode")
     if not isinstance(raw, list) or not raw:
         raise CaseError(path, "mode", "expected at least one [[mode]] table")

@@ -1,4 +1,5 @@
-"""Find cases: the paper's build-up (cases/data/paper) and the verification set-ups (cases/data/verification), by id or by path, and sub-cases by id."""
+"""Find cases: the paper's build-up (cases/data/paper) and the verification set-ups (cases/data/verification),
+by id or by path, and sub-cases by id."""
 
 from __future__ import annotations
 

@@ -256,7 +256,8 @@ def parse_sweeps(raw: Any, path: Path) -> tuple[Sweep, ...]:
             raise CaseError(path, key_path, "expected a table")
         unknown = set(item) - {"key", "values", "scale", "name"}
         if unknown:
-            raise CaseError(path, f"{key_path}.{sorted(unknown)[0]}", "unknown key; expected key, values or scale, name")
+            raise CaseError(path, f"{key_path}.{sorted(unknown)[0]}",
+                            "unknown key; expected key, values or scale, name")
         key = item.get("key")
         if not isinstance(key, str):
             raise CaseError(path, f"{key_path}.key", "required: the dotted key of the swept parameter")
@@ -410,7 +411,8 @@ def _check_reference_members(reference: Reference, subcases: list[SubCase], path
     for i, ref in enumerate(reference.flutter):
         key = f"reference.flutter[{i}]"
         if ref.member not in members:
-            raise CaseError(path, f"{key}.member", f"'{ref.member}' is not a sub-case; expected one of {sorted(members)}")
+            raise CaseError(path, f"{key}.member",
+                            f"'{ref.member}' is not a sub-case; expected one of {sorted(members)}")
         if ref.kind == "absolute" and ref.speed_kt is None:
             raise CaseError(path, f"{key}.speed_kt", "required for kind = 'absolute'")
         if ref.kind == "relative":

@@ -20,10 +20,11 @@ import dataclasses
 import json
 import math
 import re
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from importlib import metadata
 from pathlib import Path
-from typing import Any, Mapping, Sequence
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -180,7 +181,8 @@ EIGEN_COLUMNS = {
 
 TRIM_COLUMNS = {
     "status": ("-", "converged, or failed: <reason>"),
-    "commanded_collective_deg": ("deg", "root pitch a rigid, unloaded link would give at the trimmed swashplate position"),
+    "commanded_collective_deg": ("deg",
+                                 "root pitch a rigid, unloaded link would give at the trimmed swashplate position"),
     "pitch_075_deg": ("deg", "actual blade pitch at 0.75 R, including twist"),
     "thrust_lb": ("lb", "rotor thrust along -X (upstream); a windmill's is negative"),
     "torque_residual_in_lb": ("in-lb", "rotor shaft torque left at the trim solution (target zero)"),
@@ -191,7 +193,8 @@ or periodicity residual and revolutions)."""
 
 ELASTIC_TRIM_COLUMNS = {
     "coning_deg": ("deg", "steady tip flap slope of the pitch axis in the gimbal-fixed hub frame, positive upstream"),
-    "tip_flap_in": ("in", "steady tip flap deflection (pitch axis at R) in the gimbal-fixed hub frame, positive upstream"),
+    "tip_flap_in": ("in",
+                    "steady tip flap deflection (pitch axis at R) in the gimbal-fixed hub frame, positive upstream"),
     "tip_lag_in": ("in", "steady tip lag deflection in the gimbal-fixed hub frame, positive opposite to rotation"),
     "tip_twist_deg": ("deg", "steady elastic twist of the tip section relative to the pitch-horn section, nose up"),
     "pitch_lag_coupling": ("rad/rad", "K_pz = -d theta_horn / d zeta: feathering of the pitch-horn section per unit "
@@ -308,7 +311,8 @@ def make_result(subcase: SubCase, solver: str, eigen_rows: list[dict], trim_rows
                   settings=settings, run_time_s=run_time_s)
 
 
-def write_table(table: pd.DataFrame, out_dir: Path | str, name: str, provenance: Mapping[str, Any] | None = None) -> None:
+def write_table(table: pd.DataFrame, out_dir: Path | str, name: str,
+                provenance: Mapping[str, Any] | None = None) -> None:
     """Write ``name.csv`` and ``name.parquet`` in ``out_dir``; provenance goes into the Parquet metadata."""
     import pyarrow as pa
     import pyarrow.parquet as pq

@@ -23,8 +23,9 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any, Callable
+from typing import Any
 
 MISSING = dataclasses.MISSING
 
@@ -75,7 +76,7 @@ class Distribution:
     station_in: tuple[float, ...]
     value: tuple[float, ...]
 
-    def scaled(self, factor: float) -> "Distribution":
+    def scaled(self, factor: float) -> Distribution:
         return Distribution(station_in=self.station_in, value=tuple(v * factor for v in self.value))
 
     @property
@@ -129,36 +130,41 @@ class PitchLink:
                                       source="Table 1 (rigid rotor); Table 4: 558.33 for the elastic rotor", gt=0.0,
             why='a spring has positive stiffness; a zero-stiffness link leaves feathering unrestrained and the trim '
                 'singular')
-    delta3_deg: float = spec(-15.0, unit="deg", meaning="nominal pitch-flap coupling at zero collective; both link ends "
-                             "placed on the circle about the shaft through the baseline horn point",
+    delta3_deg: float = spec(-15.0, unit="deg", meaning="nominal pitch-flap coupling at zero collective; both link "
+                             "ends placed on the circle about the shaft through the baseline horn point",
                              source="Table 1; docs/design.md pitch-link convention", ge=-89.0, le=89.0,
             why='tan(delta3) sets the pitch-flap coupling and is infinite at +/-90 deg')
     horn_spanwise_in: float = spec(0.7, unit="in", meaning="baseline horn attachment, spanwise from the hub center",
                                    source="paper text after Table 2", gt=0.0,
             why="the horn sits on its own blade's side of the hub center; the upper bound (inside the blade) is in "
                 "CROSS_FIELD_BOUNDS")
-    horn_chordwise_in: float = spec(2.6, unit="in", meaning="baseline horn attachment, chordwise toward the trailing edge",
+    horn_chordwise_in: float = spec(2.6, unit="in",
+                                    meaning="baseline horn attachment, chordwise toward the trailing edge",
                                     source="paper text after Table 2", gt=0.0,
             why='the horn arm has length toward the trailing edge (paper: 2.6 in); at zero the link acts on the '
                 'pitch axis and the blade cannot be feathered')
-    horn_station_in: float = spec(2.5, unit="in", meaning="radial station where the pitch horn attaches to the blade (cuff)",
+    horn_station_in: float = spec(2.5, unit="in",
+                                  meaning="radial station where the pitch horn attaches to the blade (cuff)",
                                   source="paper text after Table 2", gt=0.0,
             why='the horn attaches outboard of the hub center and inside the blade (upper bound in '
                 'CROSS_FIELD_BOUNDS)')
-    swashplate_below_hub_in: float = spec(12.0, unit="in", meaning="axial distance of the swashplate end below (aft of) "
-                                          "the hub plane; the link is parallel to the shaft at zero collective",
+    swashplate_below_hub_in: float = spec(12.0, unit="in", meaning="axial distance of the swashplate end below "
+                                          "(aft of) the hub plane; the link is parallel to the shaft at zero "
+                                          "collective",
                                           source="paper text after Table 2", gt=0.0,
             why='the swashplate end lies aft of the hub plane (paper: 12 in); at zero the link has no length')
 
 
 @dataclass(frozen=True, kw_only=True)
 class SingleLoadPath:
-    pitch_bearing_station_in: float = spec(2.5, unit="in", meaning="station of the pitch bearing at the end of the rigid hub arm",
+    pitch_bearing_station_in: float = spec(2.5, unit="in",
+                                           meaning="station of the pitch bearing at the end of the rigid hub arm",
                                            source="paper text, rigid rotor analyses", gt=0.0,
             why='the bearing sits outboard of the hub center and inside the blade (upper bound in '
                 'CROSS_FIELD_BOUNDS)')
-    feathering_stiffness_in_lb_per_rad: float = spec(57.296, unit="in-lb/rad", meaning="torsional stiffness of the pitch "
-                                                     "bearing (all other components rigid)",
+    feathering_stiffness_in_lb_per_rad: float = spec(57.296, unit="in-lb/rad",
+                                                     meaning="torsional stiffness of the pitch bearing (all other "
+                                                     "components rigid)",
                                                      source="paper text, rigid rotor analyses", ge=0.0,
             why='a stiffness cannot be negative (zero: a free bearing)')
 
@@ -203,15 +209,18 @@ class DualLoadPath:
         unit="-", meaning="bearing joining cuff and yoke, free axially (the cuff carries no centrifugal force)",
         source="Table 2", physical=True))
     outer_bearing: Bearing = field(default_factory=_outer_bearing, metadata=dict(
-        unit="-", meaning="bearing joining cuff/blade and the yoke tip, rigid axially", source="Table 2", physical=True))
+        unit="-", meaning="bearing joining cuff/blade and the yoke tip, rigid axially", source="Table 2",
+        physical=True))
 
 
 @dataclass(frozen=True, kw_only=True)
 class SegmentStructure:
     """Elastic properties of one structural segment (yoke, cuff or blade); Table 4."""
 
-    flap_stiffness_lb_in2: Distribution = spec(unit="lb-in^2", meaning="flapwise bending stiffness EI", source="Table 4")
-    chord_stiffness_lb_in2: Distribution = spec(unit="lb-in^2", meaning="chordwise bending stiffness EI", source="Table 4")
+    flap_stiffness_lb_in2: Distribution = spec(unit="lb-in^2", meaning="flapwise bending stiffness EI",
+                                               source="Table 4")
+    chord_stiffness_lb_in2: Distribution = spec(unit="lb-in^2", meaning="chordwise bending stiffness EI",
+                                                source="Table 4")
     torsion_stiffness_lb_in2: Distribution = spec(unit="lb-in^2", meaning="torsional stiffness GJ", source="Table 4")
     axial_stiffness_lb: Distribution = spec(unit="lb", meaning="axial stiffness EA", source="assumption A-EA")
 
@@ -255,8 +264,9 @@ class Rotor:
     section_flap_inertia_lb_s2: float = spec(1.1e-5, unit="lb-s^2", meaning="section mass moment of inertia per length "
                                              "about the chord line", source="Table 4; assumption A-INERTIA", ge=0.0,
             why='an inertia cannot be negative (zero: none)')
-    section_chord_inertia_lb_s2: float = spec(2.0e-4, unit="lb-s^2", meaning="section mass moment of inertia per length "
-                                              "about the thickness axis", source="Table 4; assumption A-INERTIA", ge=0.0,
+    section_chord_inertia_lb_s2: float = spec(2.0e-4, unit="lb-s^2", meaning="section mass moment of inertia per "
+                                              "length about the thickness axis",
+                                              source="Table 4; assumption A-INERTIA", ge=0.0,
             why='an inertia cannot be negative (zero: none)')
     twist_at_75_percent_deg: float = spec(15.0, unit="deg", meaning="blade built-in twist at 0.75 R",
                                           source="Table 1", ge=-90.0, le=90.0,
@@ -299,18 +309,20 @@ class Aerodynamics:
                               source="paper: linear airfoil aerodynamics, then XV-15 tables", choices=("linear", "c81"))
     unsteady_model: str = spec("quasi_steady", meaning="quasi-steady (docs/design.md) or attached-flow thin-airfoil",
                                source="paper: Fig. 9", choices=("quasi_steady", "thin_airfoil"))
-    inflow: str = spec("uniform", meaning="induced inflow: none, or uniform momentum theory", source="assumption A-INFLOW",
-                       choices=("none", "uniform"))
-    lift_slope_per_rad: float = spec(5.7, unit="1/rad", meaning="linear section lift-curve slope", source="Table 1", gt=0.0,
+    inflow: str = spec("uniform", meaning="induced inflow: none, or uniform momentum theory",
+                       source="assumption A-INFLOW", choices=("none", "uniform"))
+    lift_slope_per_rad: float = spec(5.7, unit="1/rad", meaning="linear section lift-curve slope", source="Table 1",
+                                     gt=0.0,
             why='lift rises with angle of attack below stall (Table 1: 5.7/rad)')
     drag_coefficient: float = spec(0.0095, meaning="linear section drag coefficient", source="Table 1", ge=0.0,
             why='drag opposes the motion: a negative coefficient would drive the section')
-    moment_coefficient: float = spec(0.0, meaning="linear section pitching-moment coefficient about the aerodynamic center",
-                                     source="Table 1")
+    moment_coefficient: float = spec(0.0, meaning="linear section pitching-moment coefficient about the "
+                                     "aerodynamic center", source="Table 1")
     root_cutout_r_over_R: float = spec(0.15625, unit="r/R", meaning="inner end of the aerodynamic span",
                                        source="paper text near Fig. 10", ge=0.0, lt=1.0,
             why='a fraction of the radius; below 1 so that the blade has an aerodynamic span (paper: 0.15625)')
-    panel_count: int = spec(17, meaning="equal-width aerodynamic panels from the root cutout to the tip, loads at centers",
+    panel_count: int = spec(17, meaning="equal-width aerodynamic panels from the root cutout to the tip, loads at "
+                            "centers",
                             source="paper: 17 aerodynamic segments; spacing assumption A-PANELS", ge=1,
             why='the lifting line needs at least one panel')
     airfoils: tuple[AirfoilRegion, ...] = spec((), meaning="C81 tables by radial region (section_model = c81)",
@@ -322,7 +334,8 @@ class Aerodynamics:
 
 @dataclass(frozen=True, kw_only=True)
 class RigidPylon:
-    mast_length_in: float = spec(48.0, unit="in", meaning="mast length from the pivot to the hub", source="Table 1", gt=0.0,
+    mast_length_in: float = spec(48.0, unit="in", meaning="mast length from the pivot to the hub", source="Table 1",
+                                 gt=0.0,
             why='the hub sits above the pylon pivot (Table 1: 48 in); a mast of no length has no pylon pitch inertia')
     mast_weight_per_length_lb_per_in: float = spec(0.01, unit="lb/in", meaning="mast weight per length",
                                                    source="Table 1", ge=0.0,
@@ -339,7 +352,8 @@ class RigidPylon:
 @dataclass(frozen=True, kw_only=True)
 class AirframeMode:
     name: str = spec(meaning="mode name, also its named coordinate")
-    frequency_hz: float = spec(unit="Hz", meaning="natural frequency (generalized mass 1 lb-in-s^2)", source="Table 3", gt=0.0,
+    frequency_hz: float = spec(unit="Hz", meaning="natural frequency (generalized mass 1 lb-in-s^2)", source="Table 3",
+                               gt=0.0,
             why='an elastic airframe mode has a positive frequency')
     x_in: float = spec(unit="in", meaning="hub translation along +X (aft) per unit modal coordinate", source="Table 3")
     y_in: float = spec(unit="in", meaning="hub translation along +Y (outboard)", source="Table 3")
@@ -474,7 +488,8 @@ class FlutterReference:
                      choices=REFERENCE_KINDS)
     speed_kt: float | None = spec(None, unit="kt", meaning="flutter speed (kind = absolute)", gt=0.0,
             why='an airspeed is positive')
-    delta_speed_kt: float | None = spec(None, unit="kt", meaning="flutter speed minus that of relative_to (kind = relative)")
+    delta_speed_kt: float | None = spec(None, unit="kt",
+                                        meaning="flutter speed minus that of relative_to (kind = relative)")
     relative_to: str = spec("", meaning="member the relative value is measured from")
     approximate: bool = spec(False, meaning="the paper says 'about'")
     peak_damping_ratio: float | None = spec(None, meaning="peak damping of the followed mode the paper reports", ge=0.0,

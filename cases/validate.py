@@ -7,8 +7,9 @@ import functools
 import math
 import types
 import typing
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 from .errors import CaseError
 from .schema import MAGNITUDE_LIMIT, Distribution
@@ -58,7 +59,8 @@ def build(cls: type, data: Any, key: str, where: Provenance) -> Any:
             values[f.name] = convert(hints[f.name], data[f.name], full, where, f.metadata)
         elif f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING:
             raise CaseError(where(key) if key else where(""), full,
-                            f"required value missing ({f.metadata.get('meaning', '')}; expected {_type_name(hints[f.name])}"
+                            f"required value missing ({f.metadata.get('meaning', '')}; "
+                            f"expected {_type_name(hints[f.name])}"
                             + (f" in {f.metadata['unit']}" if f.metadata.get("unit", "-") != "-" else "") + ")")
     return cls(**values)
 

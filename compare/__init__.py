@@ -1,4 +1,5 @@
-"""compare: runs both solvers, tracks and labels modes, finds flutter speeds, diffs against tolerances, reports; the CLI.
+"""compare: runs both solvers, tracks and labels modes, finds flutter speeds, diffs against tolerances,
+reports; the CLI.
 
 Public API (nothing but tests and the CLI imports this package, docs/design.md):
 

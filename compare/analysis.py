@@ -1,4 +1,5 @@
-"""Analyze one sub-case's results: track each solver's roots, pair the solvers' modes, label them, find flutter speeds, diff."""
+"""Analyze one sub-case's results: track each solver's roots, pair the solvers' modes, label them, find
+flutter speeds, diff."""
 
 from __future__ import annotations
 

@@ -1,4 +1,5 @@
-"""On-disk cache of solver outcomes, keyed by the solver's hash of the sub-case plus a hash of that solver's source code.
+"""On-disk cache of solver outcomes, keyed by the solver's hash of the sub-case plus a hash of that solver's
+source code.
 
 The key covers the physical model and that solver's numerics section
 (cases.hashing.solver_hash), the bytes of every Python file of the solver
@@ -19,7 +20,7 @@ import importlib.util
 import os
 import pickle
 import tempfile
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
 from typing import Any
 
@@ -43,7 +44,7 @@ class CacheDirError(OSError):
     """The cache directory cannot be used (it is a file, or not writable); the message names it."""
 
 
-@lru_cache(maxsize=None)
+@cache
 def source_hash(module: str) -> str:
     """Digest of every .py file of an importable module or package (paths and contents, in sorted order)."""
     spec = importlib.util.find_spec(module)

@@ -1,4 +1,5 @@
-"""The `whirlpair` command line: list, show and validate cases; run the solvers, compare them, report, reproduce the paper."""
+"""The `whirlpair` command line: list, show and validate cases; run the solvers, compare them, report,
+reproduce the paper."""
 
 from __future__ import annotations
 
@@ -8,7 +9,8 @@ import json
 import signal
 import sys
 import warnings
-from typing import Any, NoReturn, Sequence
+from collections.abc import Sequence
+from typing import Any, NoReturn
 
 from cases import CaseError, load_case, paper_case_paths
 from cases.catalog import case_path, resolve, verification_case_paths

@@ -11,10 +11,10 @@ from __future__ import annotations
 import argparse
 import math
 import sys
+from collections.abc import Iterator
 from concurrent.futures import Executor
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Iterator
 
 from cases.catalog import paper_case_paths, resolve
 from cases.loader import SubCase

@@ -1,4 +1,5 @@
-"""Scale the named coordinates of an eigen table by the square root of their inertia, so MAC and participation weigh kinetic energy.
+"""Scale the named coordinates of an eigen table by the square root of their inertia, so MAC and
+participation weigh kinetic energy.
 
 The named coordinates (cases.results) come in three units: radians (pylon
 pitch, gimbal tilt, blade feathering), inches (blade tip flap and lag) and

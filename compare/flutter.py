@@ -1,4 +1,5 @@
-"""Zero-damping crossings: the lowest airspeed where a mode's damping goes from non-negative to negative, linearly interpolated."""
+"""Zero-damping crossings: the lowest airspeed where a mode's damping goes from non-negative to negative,
+linearly interpolated."""
 
 from __future__ import annotations
 
@@ -62,7 +63,8 @@ def flutter_speed(speeds_kt: np.ndarray, damping_ratio: np.ndarray) -> FlutterRe
 
 
 def lowest_boundary(results: list[FlutterResult]) -> tuple[int | None, FlutterResult | None]:
-    """The mode that goes unstable first: one unstable at the lowest speed, else the lowest crossing; None if all stable."""
+    """The mode that goes unstable first: one unstable at the lowest speed, else the lowest crossing; None if all
+    stable."""
     unstable_at_start = [i for i, r in enumerate(results) if r.status in (UNSTABLE_THROUGHOUT, UNSTABLE_AT_START)]
     if unstable_at_start:
         i = unstable_at_start[0]

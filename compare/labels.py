@@ -1,4 +1,5 @@
-"""Name tracked modes from their dominant named coordinates (wing_beam, pylon_pitch, gimbal_regressive, lag_collective, ...).
+"""Name tracked modes from their dominant named coordinates (wing_beam, pylon_pitch, gimbal_regressive,
+lag_collective, ...).
 
 A mode's participation in a coordinate is its share of the squared eigenvector
 norm in the common units of compare.coordinates. Coordinates group into
@@ -68,7 +69,8 @@ def coordinate_family(name: str) -> tuple[str, int | None]:
 
 
 def participation(shapes: np.ndarray) -> np.ndarray:
-    """Mean share of each coordinate in the squared norm over the speeds present ((speed, coordinate) in, (coordinate,) out)."""
+    """Mean share of each coordinate in the squared norm over the speeds present ((speed, coordinate) in,
+    (coordinate,) out)."""
     power = np.abs(shapes) ** 2
     total = np.sum(power, axis=1, keepdims=True)
     valid = np.isfinite(total[:, 0]) & (total[:, 0] > 0)

@@ -1,4 +1,5 @@
-"""Pair the modal solver's tracked modes with the FE solver's: mean MAC and frequency agreement over common speeds, one-to-one."""
+"""Pair the modal solver's tracked modes with the FE solver's: mean MAC and frequency agreement over common
+speeds, one-to-one."""
 
 from __future__ import annotations
 
@@ -20,7 +21,8 @@ class MatchSettings(TrackingSettings):
     touch the named coordinates (MAC near 0) must not pair on frequency alone."""
 
 
-def match_cost(a: ModeTracks, b: ModeTracks, settings: MatchSettings = MatchSettings()) -> tuple[np.ndarray, np.ndarray]:
+def match_cost(a: ModeTracks, b: ModeTracks,
+               settings: MatchSettings = MatchSettings()) -> tuple[np.ndarray, np.ndarray]:
     """(modes of a) x (modes of b) mean cost and mean MAC over the speeds where both have a root; inf / 0 without."""
     _, ia, ib = np.intersect1d(a.speeds_kt, b.speeds_kt, return_indices=True)
     total = np.zeros((a.mode_count, b.mode_count))

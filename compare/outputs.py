@@ -17,7 +17,7 @@ import json
 import os
 import shutil
 import tempfile
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 from pathlib import Path
 
 from cases.results import VERSION
@@ -80,7 +80,7 @@ class Staging:
         """Write the marker and move the staging directory into place (replacing a whirlpair output with force)."""
         (self.path / MARKER).write_text(json.dumps({
             "command": self.command, "subcases": subcases, "whirlpair_version": VERSION,
-            "written_utc": datetime.now(timezone.utc).isoformat(timespec="seconds")}, indent=2) + "\n")
+            "written_utc": datetime.now(UTC).isoformat(timespec="seconds")}, indent=2) + "\n")
         for _ in range(20):  # each turn loses only to another run publishing into the same place at that moment
             try:
                 os.rename(self.path, self.out)  # atomic onto a missing or empty directory

@@ -1,4 +1,5 @@
-"""Paper-style figures as embeddable PNG: frequency and damping vs airspeed (modal solid, FE dashed), and trim collective."""
+"""Paper-style figures as embeddable PNG: frequency and damping vs airspeed (modal solid, FE dashed), and
+trim collective."""
 
 from __future__ import annotations
 
@@ -296,8 +297,8 @@ def wing_and_lag_figure(analyses: list[SubcaseAnalysis], labels: tuple[str, str]
             found.append(label)
             for solver in mode.track:
                 v, f, d = analysis.series(mode, solver)
-                kwargs = dict(color=colour, linestyle=LINESTYLE[solver], markersize=3, label=f"{member} {label} {solver}",
-                              **style[label])
+                kwargs = dict(color=colour, linestyle=LINESTYLE[solver], markersize=3,
+                              label=f"{member} {label} {solver}", **style[label])
                 ax_f.plot(v, f, **kwargs)
                 ax_d.plot(v, 100 * d, **kwargs)
                 damping.append(100 * d)
@@ -350,8 +351,8 @@ def mode_shape_figure(analysis: SubcaseAnalysis, modes, speeds_kt: list[float]):
                                     linestyle=LINESTYLE[solver], marker=MARKER[solver], markersize=4,
                                     label=f"{mode.label} {key} {solver} {shape.speed_kt:g}")
                 if solver == "modal" or len(mode.track) == 1:
-                    notes.append(f"{shape.speed_kt:g} kt: {shape.frequency_hz:.2f} Hz, {100 * shape.damping_ratio:.1f} %,"
-                                 f" rotor {100 * shape.blade_share:.0f} %")
+                    notes.append(f"{shape.speed_kt:g} kt: {shape.frequency_hz:.2f} Hz, "
+                                 f"{100 * shape.damping_ratio:.1f} %, rotor {100 * shape.blade_share:.0f} %")
         axes[r, 0].set_ylabel(mode.label, fontsize=8)
         axes[r, 2].annotate("\n".join(notes), (1.03, 0.5), xycoords="axes fraction", fontsize=7, va="center")
         reach = max([1.0] + [float(np.nanmax(np.abs(l.get_ydata()))) for ax in axes[r] for l in ax.get_lines()])

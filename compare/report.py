@@ -1,9 +1,10 @@
-"""The self-contained HTML report: summary of every sub-case, then per case its plots, flutter table, trim and provenance."""
+"""The self-contained HTML report: summary of every sub-case, then per case its plots, flutter table, trim
+and provenance."""
 
 from __future__ import annotations
 
 import html
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 from pathlib import Path
 
 import numpy as np
@@ -13,8 +14,17 @@ from cases.results import VERSION
 
 from .mode_shapes import rotor_modes, shape_speeds
 from .paper import describe
-from .plots import (fan_plot, fan_rows, followed_mode_plots, is_fan, mode_plots, mode_shape_plot,
-                    rotor_wing_frequency_plot, trim_plot, wing_and_lag_plot)
+from .plots import (
+    fan_plot,
+    fan_rows,
+    followed_mode_plots,
+    is_fan,
+    mode_plots,
+    mode_shape_plot,
+    rotor_wing_frequency_plot,
+    trim_plot,
+    wing_and_lag_plot,
+)
 from .store import status_counts
 from .study import Comparison
 from .tolerances import FAIL, NOT_APPLICABLE, PASS
@@ -109,8 +119,8 @@ def summary_view(summary: pd.DataFrame, notes: dict[str, int] | None = None) -> 
     for solver in ("modal", "fem"):
         view[f"{solver}_flutter"] = [_speed(s, v, _short_run(r, notes, (i, c))) if not r.startswith(("ok", "partial"))
                                      else _speed(s, v, r) for s, v, r, i, c in
-                                     zip(view[f"{solver}_status"], view[f"{solver}_flutter_speed_kt"], view[f"{solver}_run"],
-                                         view["subcase_id"], view["case_id"])]
+                                     zip(view[f"{solver}_status"], view[f"{solver}_flutter_speed_kt"],
+                                         view[f"{solver}_run"], view["subcase_id"], view["case_id"])]
         view[f"{solver}_lowest"] = [
             "" if not (r == "ok" or r.startswith("partial")) else (f"{m}: {_speed(s, v, r)}" if m else _speed(s, v, r))
             for m, s, v, r in zip(view[f"{solver}_lowest_mode"], view[f"{solver}_lowest_status"],
@@ -121,7 +131,8 @@ def summary_view(summary: pd.DataFrame, notes: dict[str, int] | None = None) -> 
 
 def _nothing_ran(summary: pd.DataFrame) -> pd.Series:
     """Sub-cases where no solver has results: they collapse to one line of the summary."""
-    return ~summary["modal_run"].str.startswith(("ok", "partial")) & ~summary["fem_run"].str.startswith(("ok", "partial"))
+    return (~summary["modal_run"].str.startswith(("ok", "partial"))
+            & ~summary["fem_run"].str.startswith(("ok", "partial")))
 
 
 def _verdict_pair(a: str, b: str) -> str:
@@ -211,7 +222,7 @@ def trend_section(trends: pd.DataFrame) -> str:
         members = t.member.split(" | ")
         one_case = len({sub.split("[")[0] for sub in [t.baseline, *members]}) == 1
 
-        def member(sub: str) -> str:   # the sweep value within one case; the whole id across cases
+        def member(sub: str, one_case: bool = one_case) -> str:   # the sweep value in one case; the id across cases
             return sub.split("[", 1)[1].rstrip("]") if one_case and "[" in sub else sub
         what = f"{member(t.baseline)} → {' | '.join(member(m) for m in members)}"
         quantity = t.quantity.replace("_", " ") + (f" at {t.speed_kt:g} kt" if np.isfinite(t.speed_kt) else "") \
@@ -233,7 +244,7 @@ def trend_section(trends: pd.DataFrame) -> str:
                              html.escape(verdict))
         quote = f"“{html.escape(t.quote)}” ({html.escape(t.location)})"
         tds = []
-        for i, cell in enumerate(cells):
+        for cell in cells:
             css = ""
             if cell.startswith("<span class='"):
                 css = cell.split("'")[1]
@@ -271,7 +282,8 @@ def _paper_plots(case, have_results: list) -> list[str]:
     if len(case.subcases) == 1:
         figure = "the paper's Fig. 8" if "8" in case.info.figure.replace(",", " ").split() else "as the paper's Fig. 8"
         title = f"{case.id}: rotor and wing modes ({figure}); wing/pylon modes thick"
-        return [f"<img alt='rotor and wing mode frequencies' src='{rotor_wing_frequency_plot(elastic[0], title=title)}'>"]
+        plot = rotor_wing_frequency_plot(elastic[0], title=title)
+        return [f"<img alt='rotor and wing mode frequencies' src='{plot}'>"]
     figure = "the paper's Fig. 14, " if "14" in case.info.figure else ""
     title = (f"{case.id}: wing beam and regressive lag mode across the sweep ({figure}both solvers); at a soft "
              "in-plane member (lag below 1/rev) the regressive lag is 1/rev - nu")
@@ -396,7 +408,7 @@ def write_report(comparison: Comparison, out_dir: Path) -> Path:
                        for c in comparison.cases)
     body = [
         "<h1>whirlpair: solver_modal vs solver_fem</h1>",
-        f"<p class='note'>whirlpair {html.escape(VERSION)}, made {datetime.now(timezone.utc):%Y-%m-%d %H:%M UTC}. "
+        f"<p class='note'>whirlpair {html.escape(VERSION)}, made {datetime.now(UTC):%Y-%m-%d %H:%M UTC}. "
         f"Runs: {html.escape(counts)}. Tolerances: frequency max({100 * tol.frequency_fraction:g} %, "
         f"{tol.frequency_hz:g} Hz), damping {100 * tol.damping_ratio:g} % critical, flutter speed "
         f"{tol.flutter_speed_kt:g} kt; paper band {tol.paper_band_kt:g} kt ({tol.paper_band_approximate_kt:g} kt "

@@ -18,14 +18,14 @@ import dataclasses
 import importlib
 import multiprocessing
 import os
-import sys
 import signal
+import sys
 import time
 import traceback
 import warnings
+from collections.abc import Iterable, Mapping, Sequence
 from concurrent.futures import Executor, Future, ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
-from typing import Iterable, Mapping, Sequence
 
 from threadpoolctl import threadpool_limits
 from tqdm import tqdm

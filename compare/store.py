@@ -7,9 +7,9 @@ can be remade (or remade with other tolerances) without re-running a solver.
 from __future__ import annotations
 
 import json
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Sequence
 
 import pandas as pd
 
@@ -61,7 +61,8 @@ def _concat(frames: list[pd.DataFrame]) -> pd.DataFrame:
 def provenance(runs: pd.DataFrame) -> dict:
     """What the Parquet metadata of every table records: each sub-case's model hash and each task's solver hash."""
     return {"model_hash": dict(zip(runs["subcase_id"], runs["model_hash"])),
-            "solver_hash": {f"{s}:{sol}": h for s, sol, h in zip(runs["subcase_id"], runs["solver"], runs["solver_hash"])}}
+            "solver_hash": {f"{s}:{sol}": h
+                            for s, sol, h in zip(runs["subcase_id"], runs["solver"], runs["solver_hash"])}}
 
 
 def status_counts(runs: pd.DataFrame) -> str:

@@ -1,4 +1,5 @@
-"""Compare a run: per sub-case analysis, paper values per case, and the output tables eigen, trim, flutter, differences, summary."""
+"""Compare a run: per sub-case analysis, paper values per case, and the output tables eigen, trim, flutter,
+differences, summary."""
 
 from __future__ import annotations
 

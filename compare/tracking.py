@@ -1,4 +1,5 @@
-"""Follow each root of one solver's sub-case across airspeed: MAC plus frequency continuity, one-to-one between neighbouring speeds."""
+"""Follow each root of one solver's sub-case across airspeed: MAC plus frequency continuity, one-to-one
+between neighbouring speeds."""
 
 from __future__ import annotations
 

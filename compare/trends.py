@@ -35,7 +35,7 @@ import pandas as pd
 from cases.catalog import PAPER_DIR
 
 from .flutter import CROSSING, STABLE_THROUGHOUT, UNSTABLE_AT_START, UNSTABLE_THROUGHOUT
-from .tolerances import FAIL, NOT_APPLICABLE, PASS
+from .tolerances import FAIL, PASS
 
 TRENDS_FILE = PAPER_DIR / "trends.toml"
 QUANTITIES = ("flutter_speed", "damping", "peak_damping", "frequency")

@@ -77,7 +77,7 @@ class LiftingLine:
     speed_of_sound_in_per_s: float = field(default=1116.5 * 12.0)
 
     @classmethod
-    def from_case(cls, rotor: Rotor, aero: Aerodynamics, operating: Operating | None = None) -> "LiftingLine":
+    def from_case(cls, rotor: Rotor, aero: Aerodynamics, operating: Operating | None = None) -> LiftingLine:
         edges = np.linspace(aero.root_cutout_r_over_R * rotor.radius_in, rotor.radius_in, aero.panel_count + 1)
         centers = 0.5 * (edges[1:] + edges[:-1])
         tables = TableSections.from_case(aero, rotor.radius_in, centers) if aero.section_model == "c81" else None

@@ -153,13 +153,13 @@ class TableSections:
     names: tuple[str, ...]
 
     @classmethod
-    def of(cls, airfoils: list[AirfoilTable], region: np.ndarray) -> "TableSections":
+    def of(cls, airfoils: list[AirfoilTable], region: np.ndarray) -> TableSections:
         return cls(region=np.asarray(region, dtype=int), lift=StackedCoefficient.of([a.lift for a in airfoils]),
                    drag=StackedCoefficient.of([a.drag for a in airfoils]),
                    moment=StackedCoefficient.of([a.moment for a in airfoils]), names=tuple(a.name for a in airfoils))
 
     @classmethod
-    def from_case(cls, aero, radius_in: float, panel_centers_in: np.ndarray) -> "TableSections":
+    def from_case(cls, aero, radius_in: float, panel_centers_in: np.ndarray) -> TableSections:
         """Each panel reads the region holding its center (regions sorted by their inner end; the loader checks
         that they cover the span without gaps)."""
         regions = sorted(aero.airfoils, key=lambda reg: reg.r_over_R_start)

@@ -131,10 +131,10 @@ def add_elastic_blades(model: fe.Model, frame: int, hub: int, rotor: Rotor, nume
     for k in range(rotor.blade_count):
         yoke_r, cuff_r, blade_r = (node_stations(e) for e in (mesh.yoke_in, mesh.cuff_in, mesh.blade_in))
         untwisted = section_axes(spans[k], leads[k], s, 0.0)
-        yoke_nodes = model.add_nodes(center + yoke_r[1:, None] * spans[k], np.broadcast_to(untwisted, (yoke_r.size - 1, 3, 3)),
-                                     frame=frame)
-        cuff_nodes = model.add_nodes(center + cuff_r[:, None] * spans[k], np.broadcast_to(untwisted, (cuff_r.size, 3, 3)),
-                                     frame=frame)
+        yoke_nodes = model.add_nodes(center + yoke_r[1:, None] * spans[k],
+                                     np.broadcast_to(untwisted, (yoke_r.size - 1, 3, 3)), frame=frame)
+        cuff_nodes = model.add_nodes(center + cuff_r[:, None] * spans[k],
+                                     np.broadcast_to(untwisted, (cuff_r.size, 3, 3)), frame=frame)
         blade_triads = section_axes(spans[k], leads[k], s, twist_rad(blade_r))
         blade_nodes = model.add_nodes(center + blade_r[1:, None] * spans[k], blade_triads[1:], frame=frame)
         # the yoke root is the hub node, the blade root the cuff tip: their elements carry their own section

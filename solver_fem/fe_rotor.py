@@ -18,8 +18,8 @@ the hub center (rotor_layout). The builders:
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 import scipy.sparse as sp
@@ -38,8 +38,12 @@ from solver_fem.lifting_line import BeamLiftingLine, RigidBladeLiftingLine
 from solver_fem.pitch_control import PitchControl, add_pitch_links
 from solver_fem.rotor_bodies import add_rigid_rotor_bodies
 from solver_fem.rotor_coordinates import BladeCoordinateLayout
-from solver_fem.rotor_joints import (DriveJoints, add_elastic_blade_bearings, add_gimbal_and_swashplate,
-                                     add_rigid_blade_bearings)
+from solver_fem.rotor_joints import (
+    DriveJoints,
+    add_elastic_blade_bearings,
+    add_gimbal_and_swashplate,
+    add_rigid_blade_bearings,
+)
 from solver_fem.rotor_layout import BladeNodes, RotorNodes, blade_directions, hub_center, section_axes
 
 

@@ -50,7 +50,7 @@ class PitchLinkGeometry:
     precone_rad: float = 0.0
 
     @classmethod
-    def from_case(cls, link: PitchLink, precone_rad: float = 0.0) -> "PitchLinkGeometry":
+    def from_case(cls, link: PitchLink, precone_rad: float = 0.0) -> PitchLinkGeometry:
         radius = math.hypot(link.horn_spanwise_in, link.horn_chordwise_in)
         delta3 = math.radians(link.delta3_deg)
         return cls(spanwise_in=-radius * math.sin(delta3), chordwise_in=radius * math.cos(delta3),
@@ -90,7 +90,8 @@ class PitchLinkGeometry:
         for _ in range(50):
             f = float(self.swashplate_axial_in(theta)) - swashplate_axial_in
             step = 1e-7
-            slope = (float(self.swashplate_axial_in(theta + step)) - float(self.swashplate_axial_in(theta - step))) / (2 * step)
+            slope = ((float(self.swashplate_axial_in(theta + step)) - float(self.swashplate_axial_in(theta - step)))
+                     / (2 * step))
             theta -= f / slope
             if abs(f) < 1e-13:
                 break

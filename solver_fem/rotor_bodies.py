@@ -38,7 +38,8 @@ def segment_moments(e_r, e_t, start_in, end_in, mass_per_in, flap_inertia, chord
     chord = np.cos(t)[:, None] * e_t - np.sin(t)[:, None] * e_x
     thick = -np.sin(t)[:, None] * e_t - np.cos(t)[:, None] * e_x
     p = np.asarray(origin, dtype=float) + r[:, None] * e_r
-    second = (mass_per_in * np.einsum("i,ij,ik->jk", w, p, p) + chord_inertia * np.einsum("i,ij,ik->jk", w, chord, chord)
+    second = (mass_per_in * np.einsum("i,ij,ik->jk", w, p, p)
+              + chord_inertia * np.einsum("i,ij,ik->jk", w, chord, chord)
               + flap_inertia * np.einsum("i,ij,ik->jk", w, thick, thick))
     return mass_per_in * w.sum(), mass_per_in * (w @ p), second
 
@@ -65,7 +66,7 @@ def add_rigid_rotor_bodies(model: fe.Model, rotor: Rotor, hub: int, bodies, span
     for k, node in enumerate(bodies):
         node_at = model.reference_positions[node]
 
-        def segment(start, end, mass, flap, chord, twist=None):
+        def segment(start, end, mass, flap, chord, twist=None, *, k=k):
             return segment_moments(spans[k], leads[k], start, end, mass, flap, chord, twist,
                                    e_x=blade_axial(spans[k], leads[k], rotor.rotation), origin=center)
 

@@ -66,7 +66,7 @@ class BladeCoordinateLayout:
         return table[:, np.where(self.translation, 0, 1), self.axes]
 
     @classmethod
-    def of(cls, blades: tuple[BladeNodes, ...], load_path: str, feathering_locked: bool) -> "BladeCoordinateLayout":
+    def of(cls, blades: tuple[BladeNodes, ...], load_path: str, feathering_locked: bool) -> BladeCoordinateLayout:
         rows = [_blade_coordinates(b, load_path, feathering_locked) for b in blades]
         nodes = np.array([[node for node, _, _, _ in r] for r in rows], dtype=int).reshape(len(blades), -1)
         first = rows[0]
@@ -188,7 +188,7 @@ class ConstraintSystem:
         self.matrix = sp.vstack([g, s_lead, s_blades], format="csc")
         self._lu = spla.splu(self.matrix) if factorize else None
 
-    def at(self, state: fe.State, drive_rows, factorize: bool = True) -> "ConstraintSystem":
+    def at(self, state: fe.State, drive_rows, factorize: bool = True) -> ConstraintSystem:
         """The system at a state that differs from this one's only in time; drive_rows: the driven joints'
         rows of G there (sparse, over all DOFs)."""
         g, _, s_blades = self._parts

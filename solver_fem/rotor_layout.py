@@ -92,7 +92,7 @@ class ElasticMesh:
     blade_in: np.ndarray
 
     @classmethod
-    def from_case(cls, rotor: Rotor, numerics: FemNumerics) -> "ElasticMesh":
+    def from_case(cls, rotor: Rotor, numerics: FemNumerics) -> ElasticMesh:
         inner = rotor.dual_load_path.inner_bearing.station_in
         outer = rotor.dual_load_path.outer_bearing.station_in
         return cls(yoke_in=yoke_stations(inner, outer, numerics.elements_yoke),

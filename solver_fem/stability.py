@@ -118,11 +118,11 @@ class Tangents:
     _drive: list | None = None
 
     @classmethod
-    def assembled(cls, rotor: FeRotor, state: fe.State) -> "Tangents":
+    def assembled(cls, rotor: FeRotor, state: fe.State) -> Tangents:
         ev = fe.evaluate(rotor.model, state)
         return cls(ev.mass, ev.damping, ev.stiffness, ev.constraint_jacobian, state)
 
-    def moved_in_time(self, rotor: FeRotor, state: fe.State, constraint_jacobian=None) -> "Tangents | None":
+    def moved_in_time(self, rotor: FeRotor, state: fe.State, constraint_jacobian=None) -> Tangents | None:
         """The tangents at a state that differs from this one only in time, or None if it differs otherwise.
 
         At rest in the frames, with the same frame-relative configuration and the same loads in every

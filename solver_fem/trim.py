@@ -265,6 +265,42 @@ def _config_vector(rotor: FeRotor, state: fe.State):
                            rates])
 
 
+@dataclass
+class _RevolutionObserver:
+    """fe.integrate's observer for one revolution of the trim march: records the rotor loads, the collective
+    applied and the state at every step, then sets the next step's controls (ramped from the old to the new
+    collective and inflow over the revolution when ramping)."""
+
+    rotor: FeRotor
+    steps: int
+    ramping: bool
+    theta: tuple[float, float]          # (old, new) collective, rad
+    inflow: tuple[float, float]         # (old, new) inflow, in/s
+    record: list = field(default_factory=list)
+    torques: list = field(default_factory=list)
+    thrusts: list = field(default_factory=list)
+    applied: list = field(default_factory=list)
+    calls: int = 0
+
+    def controls_at(self, i):
+        (theta_old, theta_new), (inflow_old, inflow_new) = self.theta, self.inflow
+        if not self.ramping:
+            return theta_new, inflow_new
+        blend = 0.5 * (1.0 - math.cos(math.pi * min(i, self.steps) / self.steps))
+        return theta_old + blend * (theta_new - theta_old), inflow_old + blend * (inflow_new - inflow_old)
+
+    def __call__(self, current):
+        self.calls += 1
+        thr, tq = self.rotor.rotor_loads(current)
+        self.torques.append(tq)
+        self.thrusts.append(thr)
+        self.applied.append(self.rotor.collective_rad)
+        self.record.append(current)
+        th, v = self.controls_at(self.calls + 1)
+        self.rotor.set_collective(th)
+        self.rotor.aero.flight.inflow_in_per_s = v
+
+
 def zero_torque_trim(rotor: FeRotor, subcase: SubCase, speed_kt: float, start=None, warm=None) -> TrimResult:
     """Trim one airspeed with the held model; start=(state, collective) overrides the predictor's result
     as the march's start (checks); warm, a converged TrimResult of a neighbouring airspeed, starts the
@@ -330,27 +366,10 @@ def zero_torque_trim(rotor: FeRotor, subcase: SubCase, speed_kt: float, start=No
     periodicity = torque = thrust = float("nan")
     for revolution in range(1, numerics.max_trim_revolutions + 1):
         start_state = state
-        record = [state]
-        torques, thrusts, applied = [], [], []
-
-        def controls_at(i):
-            if not ramping:
-                return theta_new, inflow_new
-            blend = 0.5 * (1.0 - math.cos(math.pi * min(i, steps) / steps))
-            return theta_old + blend * (theta_new - theta_old), inflow_old + blend * (inflow_new - inflow_old)
-
-        def observe(current, counter=[0]):
-            counter[0] += 1
-            thr, tq = rotor.rotor_loads(current)
-            torques.append(tq)
-            thrusts.append(thr)
-            applied.append(rotor.collective_rad)
-            record.append(current)
-            th, v = controls_at(counter[0] + 1)
-            rotor.set_collective(th)
-            rotor.aero.flight.inflow_in_per_s = v
-
-        th, v = controls_at(1)
+        observe = _RevolutionObserver(rotor, steps, ramping, (theta_old, theta_new), (inflow_old, inflow_new),
+                                      record=[state])
+        record, torques, thrusts, applied = observe.record, observe.torques, observe.thrusts, observe.applied
+        th, v = observe.controls_at(1)
         rotor.set_collective(th)
         rotor.aero.flight.inflow_in_per_s = v
         try:

@@ -97,7 +97,8 @@ def interpolate(table: CoefficientTable, alpha_deg: np.ndarray, mach: np.ndarray
         d_mach = np.zeros_like(value)
     else:
         def along_mach(j):                              # slope in Mach of column cell j, at the angle weight
-            return ((1 - ta) * (at(ia, j + 1) - at(ia, j)) + ta * (at(ia + 1, j + 1) - at(ia + 1, j))) / (M[j + 1] - M[j])
+            return (((1 - ta) * (at(ia, j + 1) - at(ia, j)) + ta * (at(ia + 1, j + 1) - at(ia + 1, j)))
+                    / (M[j + 1] - M[j]))
 
         d_mach = along_mach(im)
         if np.any(on_m):

@@ -37,8 +37,8 @@ from __future__ import annotations
 import dataclasses
 import functools
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 
@@ -136,7 +136,8 @@ class Mesh:
         h = nodes[e + 1] - nodes[e]
         s = (x - nodes[e]) / h
         one = np.ones_like(s)
-        hermite = np.stack([1 - 3 * s**2 + 2 * s**3, h * (s - 2 * s**2 + s**3), 3 * s**2 - 2 * s**3, h * (s**3 - s**2)], 1)
+        hermite = np.stack([1 - 3 * s**2 + 2 * s**3, h * (s - 2 * s**2 + s**3), 3 * s**2 - 2 * s**3,
+                            h * (s**3 - s**2)], 1)
         d1 = np.stack([(6 * s**2 - 6 * s) / h, 1 - 4 * s + 3 * s**2, (6 * s - 6 * s**2) / h, 3 * s**2 - 2 * s], 1)
         d2 = np.stack([(12 * s - 6) / h**2, (6 * s - 4) / h, (6 - 12 * s) / h**2, (6 * s - 2) / h], 1)
         linear, linear_d = np.stack([1 - s, s], 1), np.stack([-one / h, one / h], 1)
@@ -184,10 +185,10 @@ class Stations:
     G: np.ndarray
     mount: Mount = Mount()     # where the blade frame sits in the hub frame (precone, undersling)
 
-    def project(self, A: np.ndarray) -> "Stations":
+    def project(self, A: np.ndarray) -> Stations:
         return dataclasses.replace(self, rows=self.rows @ A, G=A.T @ self.G @ A)
 
-    def subset(self, index: np.ndarray) -> "Stations":
+    def subset(self, index: np.ndarray) -> Stations:
         return Stations(x=self.x[index], twist=self.twist[index], stretch=self.stretch[index], rows=self.rows[index],
                         G=self.G[index], mount=self.mount)
 
@@ -234,7 +235,7 @@ class Strain:
     gj: np.ndarray
     twist: np.ndarray
 
-    def project(self, A: np.ndarray) -> "Strain":
+    def project(self, A: np.ndarray) -> Strain:
         return dataclasses.replace(self, rows=self.rows @ A)
 
     def energy(self, y: np.ndarray) -> np.ndarray:
@@ -292,7 +293,7 @@ class BeamBlade:
     def n_coordinates(self) -> int:
         return self.basis.shape[1]
 
-    def project(self, A: np.ndarray) -> "BeamBlade":
+    def project(self, A: np.ndarray) -> BeamBlade:
         """The same blade in coordinates y' with y = A y'."""
         return dataclasses.replace(self, stations=self.stations.project(A), strain=self.strain.project(A),
                                    basis=self.basis @ A)
@@ -601,7 +602,8 @@ def build_beam_blade(case: SubCase) -> BeamBlade:
         kx = 0.0 if x == xo else bearing.kx_lb_per_in      # the outer bearing is the cuff/blade's axial support
         bearings.append((book.at(YOKE, x), book.at(CUFF_BLADE, x, 0.0),    # cuff side: untwisted
                          (kx, bearing.ky_lb_per_in, bearing.kz_lb_per_in),
-                         (bearing.ktheta_x_in_lb_per_rad, bearing.ktheta_y_in_lb_per_rad, bearing.ktheta_z_in_lb_per_rad)))
+                         (bearing.ktheta_x_in_lb_per_rad, bearing.ktheta_y_in_lb_per_rad,
+                          bearing.ktheta_z_in_lb_per_rad)))
     link = pitch_link(case)
     a = m.aero
     edges = np.linspace(a.root_cutout_r_over_R * R, R, a.panel_count + 1)

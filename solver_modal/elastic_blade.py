@@ -165,7 +165,7 @@ def project_state(blade: ModalBlade, state: np.ndarray, collective: float) -> np
 class ElasticTrim:
     """A trim on the modal blade and the blade it was found on (its modes about that trim for "trim")."""
 
-    trim: "Trim"
+    trim: Trim
     blade: ModalBlade
     state: np.ndarray          # nodal coordinates of the trimmed blade
     bases: int                 # mode bases computed for this trim (0 for the reference basis)

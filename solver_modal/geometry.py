@@ -25,13 +25,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from cases import SubCase, UnsupportedFeature
-from cases.schema import ModalNumerics
 from cases.constants import GRAVITY_IN_PER_S2, SLUG_PER_FT3_TO_LB_S2_PER_IN4, knots_to_in_per_s
+from cases.schema import ModalNumerics
 
+from .airfoil import section_model
 from .beam import BeamBlade, build_beam_blade
 from .blade import Blade
 from .elastic_blade import reference_blade
-from .airfoil import section_model
 from .rigid_blade import build_rigid_blade
 
 SOLVER = "modal"
@@ -77,7 +77,7 @@ class SystemModel:
     speeds_kt: tuple[float, ...]
     beam: BeamBlade | None = None  # the elastic blade's beam model in nodal coordinates (None for rigid blades)
 
-    def with_blade(self, blade: Blade) -> "SystemModel":
+    def with_blade(self, blade: Blade) -> SystemModel:
         return dataclasses.replace(self, rotor=dataclasses.replace(self.rotor, blade=blade))
 
 

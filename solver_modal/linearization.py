@@ -28,7 +28,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import aero, kinematics as kin
+from . import aero
+from . import kinematics as kin
 from .blade import split_points
 from .geometry import SystemModel
 from .trim import Trim, spring_hessian

@@ -31,7 +31,6 @@ from . import kinematics as kin
 from .geometry import SystemModel
 from .linearization import BladeLinearization, _hub_rates, _psi, _skew_points, _zcross_mat, instant_hub_columns
 
-
 LIFT_DEFICIENCY_FITS = {
     2: ((0.05331053744, 0.3142665385),
         (0.1873830205, 0.3052045605)),   # max |C - C_exact| 1.34e-02

@@ -31,8 +31,8 @@ Command line: ``whirlpair airframe-from-nastran RESULT.op2 --grid 11 --out wing.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Sequence
 
 import numpy as np
 

@@ -1,4 +1,5 @@
-"""Structural finite-element library of solver_fem: geometrically exact beams, bodies, joints, integration, linearization.
+"""Structural finite-element library of solver_fem: geometrically exact beams, bodies, joints, integration,
+linearization.
 
 The RCAS-style model is assembled from these pieces (see README.md in this
 directory for the formulation and a worked example):
@@ -39,7 +40,8 @@ __all__ = [
     "Eigensolution", "Evaluation", "Frame", "GeneralizedAlpha", "LinearDamping", "Linearization",
     "LinearizationError",
     "ModalSuperElement", "Model", "NewtonSettings", "NodalLoads", "RigidBodies", "State", "beam_nodes",
-    "bearing", "consistent_accelerations", "constant_velocity_joint", "constraint_jacobian", "driven_joint", "eigensolution",
+    "bearing", "consistent_accelerations", "constant_velocity_joint", "constraint_jacobian", "driven_joint",
+    "eigensolution",
     "element_connectivity",
     "evaluate", "hinge", "integrate", "kinetic_energy", "linearize", "solve_static", "strain_energy",
 ]

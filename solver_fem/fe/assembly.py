@@ -128,7 +128,7 @@ def _add_force_terms(scatter, group, block, dofs, steps, tangents, kinds_wanted=
             kinds = kinds[1:]
         kinds = [kind for kind in kinds if kind in kinds_wanted]
         for kind in kinds:
-            def perturbed(delta, element_index, kind=kind):
+            def perturbed(delta, element_index, kind=kind, evaluate_term=evaluate_term):
                 arguments = {"stiffness": (delta, None, None), "damping": (None, delta, None),
                              "mass": (None, None, delta)}[kind]
                 return evaluate_term(*arguments, element_index)

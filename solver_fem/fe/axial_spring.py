@@ -24,14 +24,17 @@ class AxialSprings:
         n = self.node_ids.shape[0]
         self.scalar_ids = np.zeros((n, 0), dtype=int)
         self.stiffness = np.broadcast_to(np.asarray(stiffness, float), (n,)).copy()
-        self.offset_a = np.zeros((n, 3)) if offset_a is None else np.broadcast_to(np.asarray(offset_a, float), (n, 3)).copy()
-        self.offset_b = np.zeros((n, 3)) if offset_b is None else np.broadcast_to(np.asarray(offset_b, float), (n, 3)).copy()
+        self.offset_a = (np.zeros((n, 3)) if offset_a is None
+                         else np.broadcast_to(np.asarray(offset_a, float), (n, 3)).copy())
+        self.offset_b = (np.zeros((n, 3)) if offset_b is None
+                         else np.broadcast_to(np.asarray(offset_b, float), (n, 3)).copy())
         self.free_length = np.zeros(n)
         reference = self.length(model.reference_positions[self.node_ids], model.reference_rotations[self.node_ids],
                                 np.arange(n))
         if np.any(reference <= 0.0):
             raise ValueError("axial spring attachment points coincide: direction undefined")
-        self.free_length = reference if free_length is None else np.broadcast_to(np.asarray(free_length, float), (n,)).copy()
+        self.free_length = (reference if free_length is None
+                            else np.broadcast_to(np.asarray(free_length, float), (n,)).copy())
         self._elastic = StrainEnergy(self._stretch, self.stiffness[:, None, None], jacobian=self._stretch_jacobian)
         self.terms = [self._elastic.as_term()]
 

@@ -50,8 +50,16 @@ import numpy as np
 from solver_fem.fe.differentiation import ForceTerm
 from solver_fem.fe.inertia import rigid_mass_kinetic_energy, rigid_mass_wrench
 from solver_fem.fe.kinematics import FrameBlock
-from solver_fem.fe.rotations import (_even_factors, exp_and_right_jacobian, exp_map, inverse_left_jacobian_factor,
-                                     jacobian_derivative_factors, log_map, rotation_about_axis, skew)
+from solver_fem.fe.rotations import (
+    _even_factors,
+    exp_and_right_jacobian,
+    exp_map,
+    inverse_left_jacobian_factor,
+    jacobian_derivative_factors,
+    log_map,
+    rotation_about_axis,
+    skew,
+)
 from solver_fem.fe.strain_energy import StrainEnergy
 
 _STIFFNESS_POINTS = np.array([-1.0, 1.0]) / np.sqrt(3.0)
@@ -419,7 +427,8 @@ class BeamElements:
         end = local[:, ::2]
         end_hat = skew(end)
         c3 = inverse_left_jacobian_factor(np.sum(end * end, axis=-1))
-        p_end = (eye - 0.5 * end_hat + c3[..., None, None] * (end_hat @ end_hat)) @ np.swapaxes(reference, -1, -2)[:, None]
+        p_end = ((eye - 0.5 * end_hat + c3[..., None, None] * (end_hat @ end_hat))
+                 @ np.swapaxes(reference, -1, -2)[:, None])
         a_end = np.einsum("ge,beij->bgeij", self._n_m[:, ::2], p_end)
         a_all = np.stack([a_end[:, :, 0], -a_end.sum(axis=2), a_end[:, :, 1]], axis=2)      # (b, g, a, 3, 3)
         turn = (triad @ right)[:, :, None] @ a_all

@@ -69,15 +69,18 @@ class Connectors:
             raise ValueError("connector stiffness must be non-negative (numpy.inf for rigid)")
         self.rigid = rigid[0]
         self.stiffness = np.where(rigid, 0.0, stiffness)
-        self.damping = np.zeros((n, 6)) if damping is None else np.broadcast_to(np.asarray(damping, float), (n, 6)).copy()
+        self.damping = (np.zeros((n, 6)) if damping is None
+                        else np.broadcast_to(np.asarray(damping, float), (n, 6)).copy())
         self.drive_rate_rad_per_s = float(drive_rate_rad_per_s)
         if self.drive_rate_rad_per_s and np.any(self.damping[:, 3:]):
             # The damper rates below omit the drive's explicit time derivative.
             raise ValueError("rotational damping on a driven connector is not supported")
         axes = np.eye(3) if axes is None else np.asarray(axes, float)
         self.axes_a = np.broadcast_to(axes, (n, 3, 3)).copy()
-        self.offset_a = np.zeros((n, 3)) if offset_a is None else np.broadcast_to(np.asarray(offset_a, float), (n, 3)).copy()
-        self.offset_b = np.zeros((n, 3)) if offset_b is None else np.broadcast_to(np.asarray(offset_b, float), (n, 3)).copy()
+        self.offset_a = (np.zeros((n, 3)) if offset_a is None
+                         else np.broadcast_to(np.asarray(offset_a, float), (n, 3)).copy())
+        self.offset_b = (np.zeros((n, 3)) if offset_b is None
+                         else np.broadcast_to(np.asarray(offset_b, float), (n, 3)).copy())
 
         rotations = model.reference_rotations[self.node_ids]
         # C_b = R_b0^T R_a0 C, so the two connector triads coincide initially.

@@ -14,8 +14,8 @@ pair in one batch:
   the element's length for translations and 1 for rotations and scalars.
 """
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 

@@ -110,7 +110,7 @@ def integrate(model, state, time_step_s, n_steps, scheme=GeneralizedAlpha(1.0),
     for step in range(n_steps):
         v_n, vdot_n, a_n = current.velocities, current.accelerations, algorithmic
 
-        def rates(u):
+        def rates(u, v_n=v_n, vdot_n=vdot_n, a_n=a_n):
             a_next = (u - h * v_n - h * h * (0.5 - beta) * a_n) / (beta * h * h)
             v_next = v_n + h * (1.0 - gamma) * a_n + h * gamma * a_next
             vdot_next = ((1.0 - a_m) * a_next + a_m * a_n - a_f * vdot_n) / (1.0 - a_f)

@@ -92,7 +92,8 @@ def _perturbation_matrices(model, state, free, step):
     """Central differences of the residual over each free DOF, for the three kinds."""
     size = np.ptp(model.reference_positions, axis=0).max() if model.n_nodes > 1 else 1.0
     scale = np.ones(model.n_dofs)
-    translation = (np.arange(model.n_dofs) % DOFS_PER_NODE < 3) & (np.arange(model.n_dofs) < DOFS_PER_NODE * model.n_nodes)
+    translation = ((np.arange(model.n_dofs) % DOFS_PER_NODE < 3)
+                   & (np.arange(model.n_dofs) < DOFS_PER_NODE * model.n_nodes))
     scale[translation] = size if size > 0.0 else 1.0
     matrices = {}
     for kind in ("stiffness", "damping", "mass"):

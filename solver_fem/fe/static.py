@@ -35,7 +35,7 @@ def solve_static(model, state=None, load_steps=1, settings=NewtonSettings()):
     for step in range(1, load_steps + 1):
         for group in loads:
             group.load_factor = step / load_steps
-        for iteration in range(1, settings.max_iterations + 1):
+        for iteration in range(1, settings.max_iterations + 1):  # noqa: B007 (the for-else reports it)
             ev = evaluate(model, state, kinds=("stiffness",))
             du, dlam = solve_saddle_point(ev.stiffness, ev.constraint_jacobian, ev.residual,
                                           ev.constraint_values, free)

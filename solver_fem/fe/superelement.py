@@ -43,7 +43,8 @@ class ModalSuperElement:
                 raise ValueError("give generalized_stiffness explicitly for a non-diagonal generalized mass")
             generalized_stiffness = np.diag(frequencies**2 * np.diag(self.mass))
         self.stiffness = np.asarray(generalized_stiffness, float)
-        self.damping = np.zeros((n_modes, n_modes)) if generalized_damping is None else np.asarray(generalized_damping, float)
+        self.damping = (np.zeros((n_modes, n_modes)) if generalized_damping is None
+                        else np.asarray(generalized_damping, float))
         lam = frame.orientation(0.0)
         self._hub_position = frame.origin + lam @ model.reference_positions[hub_node]
         self._hub_rotation = lam @ model.reference_rotations[hub_node]

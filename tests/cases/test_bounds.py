@@ -5,8 +5,7 @@ import math
 
 import pytest
 
-from cases import CaseError, load_case
-from cases import schema
+from cases import CaseError, load_case, schema
 from cases.catalog import VERIFICATION_DIR
 
 from .conftest import MINIMAL

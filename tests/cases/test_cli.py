@@ -46,7 +46,8 @@ def test_validate_accepts_every_paper_case(capsys):
 BROKEN = {
     "unknown key": (MINIMAL + "\n[rotor]\nchrod_in = 6\n", "rotor.chrod_in"),
     "wrong type": (MINIMAL + '\n[rotor]\nblade_count = "three"\n', "rotor.blade_count"),
-    "negative stiffness": (MINIMAL + "\n[rotor]\ngimbal_spring_in_lb_per_rad = -25\n", "rotor.gimbal_spring_in_lb_per_rad"),
+    "negative stiffness": (MINIMAL + "\n[rotor]\ngimbal_spring_in_lb_per_rad = -25\n",
+                           "rotor.gimbal_spring_in_lb_per_rad"),
     "extends cycle": ('extends = "broken.toml"\n' + MINIMAL, "extends"),
 }
 

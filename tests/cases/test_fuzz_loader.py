@@ -18,10 +18,10 @@ from pathlib import Path
 import pytest
 
 hypothesis = pytest.importorskip("hypothesis", reason="the test extra is not installed (pip install -e '.[test]')")
-from hypothesis import HealthCheck, given, settings, strategies as st  # noqa: E402
+from hypothesis import HealthCheck, given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
 
-from cases import CaseError, load_case  # noqa: E402
-from cases import schema  # noqa: E402
+from cases import CaseError, load_case, schema  # noqa: E402
 from cases.catalog import paper_case_paths  # noqa: E402
 from cases.loader import PATH_KEYS  # noqa: E402
 from cases.validate import field_types, unwrap_optional  # noqa: E402
@@ -187,8 +187,8 @@ def _check(obj) -> None:
             assert not math.isnan(x), f.name
             assert math.isfinite(x) or meta.get("allow_inf"), (f.name, x)
             assert not math.isfinite(x) or abs(x) <= schema.MAGNITUDE_LIMIT, (f.name, x)
-            for bound, holds in (("gt", lambda b: x > b), ("ge", lambda b: x >= b), ("lt", lambda b: x < b),
-                                 ("le", lambda b: x <= b)):
+            for bound, holds in (("gt", lambda b, x=x: x > b), ("ge", lambda b, x=x: x >= b),
+                                 ("lt", lambda b, x=x: x < b), ("le", lambda b, x=x: x <= b)):
                 if meta.get(bound) is not None and not isinstance(value, schema.Distribution):
                     assert holds(meta[bound]), (f.name, x, bound)
 

@@ -2,7 +2,7 @@
 
 import pytest
 
-from cases import paper_case_paths, load_case
+from cases import load_case, paper_case_paths
 from cases.schema import REFERENCE_KINDS
 
 PAPER_FIGURES = {3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19}

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import math
 import sys
-from pathlib import Path
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -33,7 +33,8 @@ def eigenvalue(frequency_hz: float, damping_ratio: float) -> complex:
 
 
 def synthetic_eigen(subcase, modes: list[SyntheticMode], speeds_kt, solver: str = "modal") -> pd.DataFrame:
-    """An eigen table in the schema of cases.results: rows sorted by frequency at each speed, as a solver writes them."""
+    """An eigen table in the schema of cases.results: rows sorted by frequency at each speed, as a solver writes
+    them."""
     names = coordinate_names(subcase)
     rows = []
     for v in speeds_kt:

@@ -11,12 +11,12 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
+from cases import resolve
 from compare import cli, commands
 from compare.cache import default_cache_dir
 from compare.outputs import MARKER, OutputError, Staging
 from compare.runner import FAILED, OK, PARTIAL, SOLVER_MODULES, plan, run
 from compare.store import read_run
-from cases import resolve
 
 CASE = "fig03_single_load_path[delta3_deg=-15]"
 FAKES = Path(__file__).resolve().parent / "fakes"
@@ -245,7 +245,8 @@ def test_two_runs_finishing_into_one_directory_cannot_mix(tmp_path):
     forced = Staging(out, force=True, command="run")
     (forced.path / "runs.csv").write_text("forced\n")
     forced.publish(["c"])
-    assert sorted(p.name for p in out.iterdir()) == sorted([MARKER, "runs.csv"]) and (out / "runs.csv").read_text() == "forced\n"
+    assert sorted(p.name for p in out.iterdir()) == sorted([MARKER, "runs.csv"])
+    assert (out / "runs.csv").read_text() == "forced\n"
 
 
 def test_concurrent_forced_runs_into_one_directory_leave_one_whole_run(tmp_path):

@@ -19,7 +19,8 @@ def test_gimbal_outweighs_feathering_and_airframe_modes_have_unit_mass(pylon_sub
     # I_G = (N/2) m' R^3 / 3 = 1.5 * (0.06 / 386.0886) * 48^3 / 3 (Table 1)
     assert inertias["gimbal_1c"] == pytest.approx(1.5 * 0.06 / 386.0886 * 48 ** 3 / 3, rel=1e-12)
     assert inertias["gimbal_1c"] > 100 * inertias["pitch_1c"]
-    assert {coordinate_inertias(wing_subcase)[m] for m in ("wing_beam", "wing_chord", "wing_torsion", "pylon_yaw")} == {1.0}
+    wing = coordinate_inertias(wing_subcase)
+    assert {wing[m] for m in ("wing_beam", "wing_chord", "wing_torsion", "pylon_yaw")} == {1.0}
 
 
 def test_scaled_shapes_multiply_each_coordinate_and_treat_missing_as_zero(pylon_subcase):

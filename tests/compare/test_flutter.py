@@ -7,8 +7,15 @@ speeds, so every abs=1e-9 kt below only allows floating-point round-off.
 import numpy as np
 import pytest
 
-from compare.flutter import (CROSSING, STABLE_THROUGHOUT, UNSTABLE_AT_START, UNSTABLE_THROUGHOUT,
-                             FlutterResult, flutter_speed, lowest_boundary)
+from compare.flutter import (
+    CROSSING,
+    STABLE_THROUGHOUT,
+    UNSTABLE_AT_START,
+    UNSTABLE_THROUGHOUT,
+    FlutterResult,
+    flutter_speed,
+    lowest_boundary,
+)
 
 SPEEDS = np.arange(30.0, 160.0, 10.0)
 

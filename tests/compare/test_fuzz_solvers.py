@@ -16,7 +16,8 @@ from pathlib import Path
 import pytest
 
 hypothesis = pytest.importorskip("hypothesis", reason="the test extra is not installed (pip install -e '.[test]')")
-from hypothesis import HealthCheck, assume, given, settings, strategies as st  # noqa: E402
+from hypothesis import HealthCheck, assume, given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
 
 from cases import CaseError, UnsupportedFeature, load_case  # noqa: E402
 from cases.results import Result  # noqa: E402
@@ -51,7 +52,8 @@ def valid_cases(draw) -> str:
         section, name = key.rsplit(".", 1)
         sections.setdefault(section, []).append(f"{name} = {draw(FIELDS[key])!r}")
     text = 'extends = "paper:fig03_single_load_path"\n[case]\ntitle = "fuzz"\n'
-    text += "[numerics.fem]\ntrim_steps_per_rev = 24\nmax_trim_revolutions = 20\n[numerics.modal]\ntrim_max_iterations = 25\n"
+    text += ("[numerics.fem]\ntrim_steps_per_rev = 24\nmax_trim_revolutions = 20\n"
+             "[numerics.modal]\ntrim_max_iterations = 25\n")
     return text + "".join(f"[{section}]\n" + "\n".join(lines) + "\n" for section, lines in sections.items())
 
 

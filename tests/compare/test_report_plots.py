@@ -13,8 +13,7 @@ import pytest
 from cases import resolve
 from compare.analysis import analyze_subcase
 from compare.mode_shapes import rotor_modes, shape_speeds, span_shape
-from compare.plots import (mode_shape_figure, rotor_wing_frequency_figure, to_png, wing_and_lag_figure,
-                           wing_and_lag_plot)
+from compare.plots import mode_shape_figure, rotor_wing_frequency_figure, to_png, wing_and_lag_figure, wing_and_lag_plot
 from compare.report import summary_section, trend_section
 
 FIG07 = "fig07_elastic_rotor"
@@ -130,8 +129,8 @@ def _summary(rows):
     return pd.DataFrame([{**base, **r} for r in rows])
 
 
-LONG = ("solver_fem cannot analyze case '{}': aero.unsteady_model = 'thin_airfoil' (unsteady aerodynamics); aero.section_model = 'c81' (C81 airfoil "
-        "tables) is not supported yet")
+LONG = ("solver_fem cannot analyze case '{}': aero.unsteady_model = 'thin_airfoil' (unsteady aerodynamics); "
+        "aero.section_model = 'c81' (C81 airfoil tables) is not supported yet")
 
 
 def test_summary_collapses_skips_and_keeps_cells_short():

@@ -1,6 +1,7 @@
 """The runner: skip records, failures, process pools, a local Dask cluster, and the cache's hit and miss rules."""
 
 import dataclasses
+
 import pytest
 
 from cases import resolve
@@ -38,7 +39,8 @@ def test_a_solver_exception_is_recorded_as_failed(tmp_path, monkeypatch, fake_mo
 
 def test_waiting_for_airfoil_data_is_skipped_without_calling_the_solver(tmp_path, fake_modules):
     subcase = resolve("fig10_xv15_airfoils")[0]
-    gone = [dataclasses.replace(r, table=str(tmp_path / f"missing_{i}.c81")) for i, r in enumerate(subcase.model.aero.airfoils)]
+    gone = [dataclasses.replace(r, table=str(tmp_path / f"missing_{i}.c81"))
+            for i, r in enumerate(subcase.model.aero.airfoils)]
     model = dataclasses.replace(subcase.model, aero=dataclasses.replace(subcase.model.aero, airfoils=tuple(gone)))
     waiting = dataclasses.replace(subcase, model=model)
     assert waiting.status == "waiting_for_airfoil_data"

@@ -16,7 +16,6 @@ from cases import resolve
 from compare.analysis import analyze_subcase
 from compare.labels import ModeCharacter, unique_labels
 
-
 SOFT = "fig13_yoke_chord_stiffness[chord_stiffness_lb_in2_scale=0.4]"
 SPEEDS = [30.0, 60.0, 90.0, 120.0]
 

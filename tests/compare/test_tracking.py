@@ -2,9 +2,9 @@
 
 import numpy as np
 
+from cases.results import coordinate_names
 from compare.coordinates import coordinate_scales, mac
 from compare.tracking import track_modes
-from cases.results import coordinate_names
 
 SPEEDS = np.arange(30.0, 160.0, 10.0)
 

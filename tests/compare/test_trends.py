@@ -8,8 +8,17 @@ import pytest
 
 from cases.catalog import paper_cases
 from compare.tolerances import FAIL, PASS
-from compare.trends import (BEYOND_RANGE, NO_VALUE, NOT_RUN, NOT_STATED, TRENDS_FILE, Trend, TrendError,
-                            load_trends, trend_table)
+from compare.trends import (
+    BEYOND_RANGE,
+    NO_VALUE,
+    NOT_RUN,
+    NOT_STATED,
+    TRENDS_FILE,
+    Trend,
+    TrendError,
+    load_trends,
+    trend_table,
+)
 
 BASE, PLUS, MINUS = "figT[p=1.0]", "figT[p=1.2]", "figT[p=0.8]"
 
@@ -117,7 +126,8 @@ def test_damping_and_frequency_readings_from_the_eigen_table():
     assert row["modal_change"] == pytest.approx(1.5) and row["modal_sign"] == PASS and row["modal_size"] == NOT_STATED
     assert row["fem_sign"] == NO_VALUE and "no wing_beam root at 150 kt" in row["fem_note"]
     lag = _trend(quantity="frequency", speed_kt=30, mode="lag_regressive", paper_sign="-")
-    eigen = _eigen([(BASE, "modal", "lag_regressive", 30.0, 5.0, 0.02), (PLUS, "modal", "lag_regressive", 30.0, 5.5, 0.02)])
+    eigen = _eigen([(BASE, "modal", "lag_regressive", 30.0, 5.0, 0.02),
+                    (PLUS, "modal", "lag_regressive", 30.0, 5.5, 0.02)])
     row = _row(lag, flutter, eigen)
     assert row["modal_change"] == pytest.approx(0.5) and row["modal_sign"] == FAIL and row["mode"] == "lag_regressive"
 

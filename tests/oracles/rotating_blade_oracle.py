@@ -409,8 +409,9 @@ yoke chord stiffness x 0.4 is soft in-plane (0.85/rev), at x 0.6 stiff
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, replace
-from typing import Callable, NamedTuple
+from typing import NamedTuple
 
 import numpy as np
 import scipy.linalg
@@ -620,7 +621,7 @@ class _Assembly:
             s_zz = i_f * c**2 + i_c * s**2
             s_yz = (i_c - i_f) * s * c
 
-            def gram(A, weight, B):
+            def gram(A, weight, B, w=w):
                 return (A * (w * weight)[:, None]).T @ B
 
             # Section terms: the module docstring's expansion of

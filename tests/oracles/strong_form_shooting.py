@@ -30,7 +30,6 @@ from __future__ import annotations
 import numpy as np
 import scipy.integrate
 import scipy.optimize
-
 from rotating_blade_oracle import RotatingCantilever
 
 _TOLERANCE = dict(method="DOP853", rtol=1e-12, atol=1e-13)

@@ -3,7 +3,6 @@
 import numpy as np
 import pytest
 import scipy.optimize
-
 from rotating_blade_oracle import RotatingCantilever, rotating_cantilever_modes
 
 # Unit length, mass per length, EI and GJ: frequencies and rotor speed are

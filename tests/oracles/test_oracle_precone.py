@@ -24,7 +24,6 @@ import numpy as np
 import pytest
 import scipy.integrate
 import scipy.linalg
-
 from rotating_blade_oracle import (
     RotatingCantilever,
     Table4Blade,

@@ -6,7 +6,6 @@ import numpy as np
 import pytest
 import scipy.integrate
 import scipy.linalg
-
 from rotating_blade_oracle import (
     PointTerm,
     RitzModel,
@@ -180,11 +179,15 @@ def _rigid_cuff_blade_hz(rotor_speed_rpm, collective_deg, delta3_deg=-15.0):
 
     M, K = np.zeros((5, 5)), np.zeros((5, 5))
     for a, b, mass, factor, angle, force in pieces:
-        moments = [integral(lambda x, k=k: mass * (x - x_i) ** k, a, b) for k in range(3)]
-        s_yy = integral(lambda x: factor * (i_c * np.cos(angle(x)) ** 2 + i_f * np.sin(angle(x)) ** 2), a, b)
-        s_zz = integral(lambda x: factor * (i_f * np.cos(angle(x)) ** 2 + i_c * np.sin(angle(x)) ** 2), a, b)
-        s_yz = integral(lambda x: factor * (i_c - i_f) * np.sin(angle(x)) * np.cos(angle(x)), a, b)
-        propeller = integral(lambda x: factor * (i_c - i_f) * np.cos(2 * angle(x)), a, b)
+        moments = [integral(lambda x, k=k, mass=mass: mass * (x - x_i) ** k, a, b) for k in range(3)]
+        s_yy = integral(lambda x, factor=factor, angle=angle:
+                        factor * (i_c * np.cos(angle(x)) ** 2 + i_f * np.sin(angle(x)) ** 2), a, b)
+        s_zz = integral(lambda x, factor=factor, angle=angle:
+                        factor * (i_f * np.cos(angle(x)) ** 2 + i_c * np.sin(angle(x)) ** 2), a, b)
+        s_yz = integral(lambda x, factor=factor, angle=angle:
+                        factor * (i_c - i_f) * np.sin(angle(x)) * np.cos(angle(x)), a, b)
+        propeller = integral(lambda x, factor=factor, angle=angle:
+                             factor * (i_c - i_f) * np.cos(2 * angle(x)), a, b)
         tension = integral(force, a, b)
         rigid = np.array([[moments[0], moments[1]], [moments[1], moments[2]]])
         for translation, rotation in ((0, 2), (1, 3)):

@@ -2,7 +2,6 @@
 
 import numpy as np
 import pytest
-
 from rotating_blade_oracle import RotatingCantilever, cantilever_model, rotating_cantilever_modes, solve_modes
 from strong_form_shooting import bending_determinant, refine_root, torsion_tip_torque
 

@@ -127,7 +127,8 @@ def _not_truncation_explained(subcase, failing, differences, executor, cache):
     eigen = outcome.result.eigen
     unexplained = []
     for index, row in failing.iterrows():
-        pair = differences[(differences["mode_label"] == row["mode_label"]) & (differences["speed_kt"] == row["speed_kt"])]
+        pair = differences[(differences["mode_label"] == row["mode_label"])
+                           & (differences["speed_kt"] == row["speed_kt"])]
         value = {q: pair[pair["quantity"] == q].iloc[0] for q in ("frequency", "damping")}
         fem = _root(value["frequency"]["fem"], value["damping"]["fem"])
         original = abs(_root(value["frequency"]["modal"], value["damping"]["modal"]) - fem)

@@ -60,7 +60,7 @@ def test_twisted_beam_tip_deflection(cantilever):
 
     # Small deflection: displacement rate u' = theta x e_x, theta' = curvature,
     # so the tip displacement is int (L - s) curvature(s) x e_x ds.
-    tip = np.array([quad(lambda s: (length - s) * np.cross(curvature(s), [1.0, 0.0, 0.0])[i], 0.0, length,
+    tip = np.array([quad(lambda s, i=i: (length - s) * np.cross(curvature(s), [1.0, 0.0, 0.0])[i], 0.0, length,
                          epsabs=1e-16, epsrel=1e-13)[0] for i in range(3)])
     errors = []
     for n_elements in (2, 4, 8):

@@ -190,7 +190,13 @@ def test_tapered_cantilever_with_stiffness_given_at_the_stiffness_points():
     # from 4 to 8 are tested (a stiffness read at the element's centre instead gives second order).
     from scipy.integrate import quad
 
-    from solver_fem.fe.beam import BeamElements, BeamSection, beam_nodes, element_connectivity, stiffness_point_fractions
+    from solver_fem.fe.beam import (
+        BeamElements,
+        BeamSection,
+        beam_nodes,
+        element_connectivity,
+        stiffness_point_fractions,
+    )
     from solver_fem.fe.model import Model
 
     length, root, tip, load = 7.5, 36000.0, 5040.0, 1e-3
@@ -229,8 +235,8 @@ def test_section_triads_at_nodes_turn_the_sections():
         connectivity = element_connectivity(nodes)
         triads = None
         if turned:
-            triads = np.broadcast_to(model.reference_rotations[connectivity] @ rotation_about_axis([1.0, 0, 0], np.pi / 2),
-                                     (2, 3, 3, 3))
+            quarter_turn = rotation_about_axis([1.0, 0, 0], np.pi / 2)
+            triads = np.broadcast_to(model.reference_rotations[connectivity] @ quarter_turn, (2, 3, 3, 3))
         section = BeamSection(axial_stiffness=1e6, torsion_stiffness=1.0, flap_bending_stiffness=flap,
                               chord_bending_stiffness=chord, mass_per_length=1.0)
         model.add(BeamElements(model, connectivity, section, section_triads=triads))

@@ -1,4 +1,5 @@
-"""Generalized-alpha integration: energy conservation, frequency vs linearization, large-amplitude pendulum, dissipation, failure reporting."""
+"""Generalized-alpha integration: energy conservation, frequency vs linearization, large-amplitude pendulum,
+dissipation, failure reporting."""
 
 import numpy as np
 import pytest

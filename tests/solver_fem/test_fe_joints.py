@@ -1,4 +1,5 @@
-"""Rigid bodies, bearings, hinges, constant-velocity joints, axial springs and the modal super-element against hand results."""
+"""Rigid bodies, bearings, hinges, constant-velocity joints, axial springs and the modal super-element
+against hand results."""
 
 import numpy as np
 import pytest

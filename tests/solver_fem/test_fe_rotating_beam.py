@@ -70,7 +70,8 @@ def test_each_blade_in_its_own_azimuth_frame_has_the_same_rotating_coordinates()
                           center_of_mass_offset_chord=0.05)
     blades = []
     for k in range(3):
-        frame = model.add_frame([0.0, 0.0, 4.0], orientation_at_t0=rotation_about_axis([0.0, 0.0, 1.0], 2 * np.pi * k / 3))
+        frame = model.add_frame([0.0, 0.0, 4.0],
+                                orientation_at_t0=rotation_about_axis([0.0, 0.0, 1.0], 2 * np.pi * k / 3))
         nodes = beam_nodes(model, [0.0, 0.0, 0.0], [1.0, 0.0, 0.0], 2, frame=frame)
         model.add(BeamElements(model, element_connectivity(nodes), section))
         model.fix(nodes[0])

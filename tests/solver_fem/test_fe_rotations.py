@@ -14,7 +14,8 @@ def test_exp_is_a_rotation_and_log_inverts_it():
     phi = axes / np.linalg.norm(axes, axis=1, keepdims=True) * angles[:, None]
     rotation = exp_map(phi)
     # Tolerance 1e-14: a few ulps of O(1) entries.
-    np.testing.assert_allclose(rotation @ np.swapaxes(rotation, 1, 2), np.broadcast_to(np.eye(3), rotation.shape), atol=1e-14)
+    np.testing.assert_allclose(rotation @ np.swapaxes(rotation, 1, 2), np.broadcast_to(np.eye(3), rotation.shape),
+                               atol=1e-14)
     np.testing.assert_allclose(np.linalg.det(rotation), 1.0, atol=1e-14)
     # 3 rad is 0.14 rad from pi, where log loses ~1/sin(theta/2)... still
     # within 1e-12 of the angle.

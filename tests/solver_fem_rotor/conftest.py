@@ -83,7 +83,7 @@ def dominant_coordinate(result, speed_kt: float, frequency_hz: float):
     return max(mags, key=mags.get)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def load_oracle():
     """tests/solver_fem_rotor/minimal_coordinate_rotor.py as a module (the test tree is not a package)."""
     import importlib.util

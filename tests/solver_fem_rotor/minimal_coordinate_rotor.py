@@ -3,11 +3,13 @@
 This was solver_fem's first production structural model (hand-written multibody dynamics in minimal
 coordinates: rigid bodies, joints and springs, exact rigid-body inertia by complex-step kinematics,
 central-difference linearization, its own generalized-alpha stepper, quasi-static predictor, march,
-rotor damping, MBC and averaging; its Floquet option is gone, production's is tested on its own). solver_fem now assembles the rotor from solver_fem.fe elements; this
+rotor damping, MBC and averaging; its Floquet option is gone, production's is tested on its own).
+solver_fem now assembles the rotor from solver_fem.fe elements; this
 independent formulation of the same physics stays here so that tests can compare the two
 (test_fe_crosscheck.py). It shares only the lifting line (solver_fem.aero), the pitch-link geometry
 (solver_fem.pitch_link), the multiblade transform (solver_fem.mbc) and fe's scheme parameters with
-production, plus the scope check and the first-order form of M, C, K. Load it with conftest's `oracle` fixture (the test tree is not a package).
+production, plus the scope check and the first-order form of M, C, K. Load it with conftest's `oracle`
+fixture (the test tree is not a package).
 
 Sections, in order: stepper, model, perturbation (linearization), damping, trim, stability.
 """
@@ -32,7 +34,6 @@ from solver_fem.fe.rotations import exp_map
 from solver_fem.fe_rotor import check_supported  # the scope check, not physics: shared with production
 from solver_fem.pitch_link import PitchLinkGeometry
 from solver_fem.stability import state_space  # first-order form of M, C, K: shared with production
-
 
 # ====================================================================================================
 # integrator: Generalized-alpha steps for a residual r(q, q', q'', t) = 0 in minimal coordinates (modified Newton).
@@ -97,7 +98,8 @@ class Stepper:
 
 
 # ====================================================================================================
-# rotor_model: The rigid-rotor multibody model: rigid bodies, joints and springs in minimal coordinates, and its nonlinear residual.
+# rotor_model: The rigid-rotor multibody model: rigid bodies, joints and springs in minimal coordinates, and its
+# nonlinear residual.
 # ====================================================================================================
 
 COMPLEX_STEP = 1e-30
@@ -597,12 +599,14 @@ def build_model(subcase: SubCase, *, airframe: str = "case", lock_feathering: bo
 def flight_controls(subcase: SubCase, speed_kt: float, collective_rad: float, inflow_in_per_s: float = 0.0,
                     aero: bool = True) -> Controls:
     return Controls(collective_rad=collective_rad, airspeed_in_per_s=airspeed_in_per_s(speed_kt),
-                    inflow_in_per_s=inflow_in_per_s, density_lb_s2_per_in4=density_lb_s2_per_in4(subcase.model.operating),
+                    inflow_in_per_s=inflow_in_per_s,
+                    density_lb_s2_per_in4=density_lb_s2_per_in4(subcase.model.operating),
                     aero=aero)
 
 
 # ====================================================================================================
-# perturbation: Numerical linearization of the full nonlinear residual: K, C, M by central differences, with a step-size check.
+# perturbation: Numerical linearization of the full nonlinear residual: K, C, M by central differences, with a
+# step-size check.
 # ====================================================================================================
 
 @dataclass(frozen=True)
@@ -654,7 +658,8 @@ def linearize(model: RotorModel, q, v, a, t, controls: Controls, dofs=None, step
 
 
 # ====================================================================================================
-# damping: Rotor structural damping: zeta on each in-vacuo rotating rotor mode, as a damping matrix in the rotating frame.
+# damping: Rotor structural damping: zeta on each in-vacuo rotating rotor mode, as a damping matrix in the
+# rotating frame.
 # ====================================================================================================
 
 def rotating_rotor_matrices(model: RotorModel, q, collective_rad: float, step: float = 1e-6):
@@ -699,7 +704,8 @@ def rotor_damping_matrix(model: RotorModel, q, collective_rad: float, zeta: floa
 
 
 # ====================================================================================================
-# trim: Zero-torque trim by direct time integration: quasi-static predictor, generalized-alpha march, collective controller.
+# trim: Zero-torque trim by direct time integration: quasi-static predictor, generalized-alpha march, collective
+# controller.
 # ====================================================================================================
 
 INFLOW_TOLERANCE_IN_PER_S = 1e-6

@@ -16,8 +16,6 @@ import numpy as np
 import pytest
 
 import solver_fem
-import solver_fem.fe as fe
-from cases import resolve
 from solver_fem.fe_rotor import build_fe_rotor, stability_state
 from solver_fem.stability import Tangents
 from solver_fem.trim import set_flight, zero_torque_trim
@@ -36,12 +34,12 @@ FIG6 = "fig06_rigid_rotor_wing[rotor_mass_accounting=remove_lumped_mass]"
 SPEEDS = (60.0, 180.0)          # low and near flutter: the lag/beam veering region and the crossing region
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def linear_fig7():
     return solver_fem.analyze(H.at_speeds("fig07_elastic_rotor", SPEEDS))
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def table_fig7(directory: str):
     table = H.linear_table(Path(directory) / "linear.c81")
     sc = H.at_speeds("fig07_elastic_rotor", SPEEDS)
@@ -97,7 +95,7 @@ def test_unsteady_model_leaves_the_trim_unchanged_and_its_states_steady():
     assert np.abs(angles[0]).max() > 1e-2                      # the angles themselves are not trivially zero
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def rigid_unsteady_point():
     """Fig. 6 (rigid blades, Table 3 wing) with thin-airfoil aerodynamics at 160 kt: (held, free, subcase,
     trim)."""

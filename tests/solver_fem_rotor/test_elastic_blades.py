@@ -118,7 +118,8 @@ def test_yoke_stiffness_is_sampled_linearly_at_the_stiffness_points():
     mesh = ElasticMesh.from_case(sc.model.rotor, sc.numerics.fem)
     yoke = slice(0, mesh.yoke_in.size - 1)
     starts = mesh.yoke_in[:-1]
-    stations = starts[:, None] + np.array([0.5 - 0.5 / math.sqrt(3), 0.5 + 0.5 / math.sqrt(3)]) * np.diff(mesh.yoke_in)[:, None]
+    gauss = np.array([0.5 - 0.5 / math.sqrt(3), 0.5 + 0.5 / math.sqrt(3)])
+    stations = starts[:, None] + gauss * np.diff(mesh.yoke_in)[:, None]
     # Table 4: flap 36,000 -> 5,040, chord 288,000 -> 100,800 lb-in^2, linear from 0 to 7.5 in
     assert np.allclose(beams.section.flap_bending_stiffness[yoke], 36000.0 + (5040.0 - 36000.0) * stations / 7.5)
     assert np.allclose(beams.section.chord_bending_stiffness[yoke], 288000.0 + (100800.0 - 288000.0) * stations / 7.5)

@@ -38,7 +38,7 @@ def fig7(speeds=None, **fem):
     return dataclasses.replace(sc, model=model, numerics=numerics)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def near_flutter(elements=(4, 3, 5)):
     """solver_fem.analyze of Fig. 7 at the two speeds around the crossing, cached (two tests share it)."""
     yoke, cuff, blade = elements

@@ -10,8 +10,16 @@ from __future__ import annotations
 import numpy as np
 
 from solver_modal.geometry import SystemModel
-from solver_modal.linearization import (BladeLinearization, _apply, _cross_cols, _gram, _hess_rot, _instant_frames,
-                                        _sym, _zx)
+from solver_modal.linearization import (
+    BladeLinearization,
+    _apply,
+    _cross_cols,
+    _gram,
+    _hess_rot,
+    _instant_frames,
+    _sym,
+    _zx,
+)
 
 
 def instant_matrices_pointwise(model: SystemModel, lin: BladeLinearization, psi: np.ndarray, *, rotating_gimbal=False,

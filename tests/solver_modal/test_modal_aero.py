@@ -3,14 +3,13 @@ model as a table) and the pitching moment's place in the linearized equations.""
 
 from __future__ import annotations
 
-
 import numpy as np
 import pytest
+from modal_testing import subcase, variant
 
 import solver_modal
 from cases.c81 import CoefficientTable
 from cases.catalog import resolve
-from modal_testing import subcase, variant
 from solver_modal import linearization as lz
 from solver_modal.airfoil import interpolate
 from solver_modal.geometry import build_model

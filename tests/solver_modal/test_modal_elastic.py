@@ -10,11 +10,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 import scipy.linalg
+from modal_testing import subcase, variant
 from scipy.optimize import brentq
 
 import solver_modal
 from cases.catalog import resolve
-from modal_testing import subcase, variant
 from solver_modal.beam import BeamSpec, Mesh, Section, StationBook, assemble
 from solver_modal.elastic_blade import trim_on_modes
 from solver_modal.geometry import build_model
@@ -202,7 +202,8 @@ def test_fan_case_collective_modes_are_the_rotating_blade_frequencies():
     at zero coning that changes them by < 1e-4 from the Coriolis-free blade modes."""
     res = solver_modal.analyze(subcase(FAN_742))
     e = res.eigen
-    share = np.abs(e["shape_flap_0_re"] + 1j * e["shape_flap_0_im"]) + np.abs(e["shape_lag_0_re"] + 1j * e["shape_lag_0_im"]) \
+    share = np.abs(e["shape_flap_0_re"] + 1j * e["shape_flap_0_im"]) \
+        + np.abs(e["shape_lag_0_re"] + 1j * e["shape_lag_0_im"]) \
         + np.abs(e["shape_pitch_0_re"] + 1j * e["shape_pitch_0_im"])
     collective = np.sort(e.loc[share > 0.5, "frequency_hz"].to_numpy())
     blade = table4_frequencies(subcase(FAN_742)).frequency_hz

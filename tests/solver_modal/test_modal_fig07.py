@@ -7,11 +7,11 @@ import functools
 
 import numpy as np
 import pytest
+from modal_testing import variant
 
 import solver_modal
 from cases.catalog import resolve
 from compare.coordinates import coordinate_scales
-from modal_testing import variant
 
 FIG7 = "fig07_elastic_rotor"
 FIG6 = "fig06_rigid_rotor_wing[rotor_mass_accounting=remove_lumped_mass]"

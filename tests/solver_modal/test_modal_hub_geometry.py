@@ -10,11 +10,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from modal_testing import subcase, variant
+from test_modal_fig07 import crossing, energy_shares
 
 import solver_modal
 from cases.constants import GRAVITY_IN_PER_S2
-from modal_testing import subcase, variant
-from test_modal_fig07 import crossing, energy_shares
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "oracles"))
 from rotating_blade_oracle import table4_static_coning  # noqa: E402

@@ -11,16 +11,16 @@ import math
 
 import numpy as np
 import pytest
+from modal_testing import subcase, variant
+from pointwise_reference import instant_matrices_pointwise
 from scipy.optimize import brentq
 
 import solver_modal
 from cases.constants import GRAVITY_IN_PER_S2, SLUG_PER_FT3_TO_LB_S2_PER_IN4, knots_to_in_per_s
-from modal_testing import subcase, variant
-from pointwise_reference import instant_matrices_pointwise
 from solver_modal import linearization as lz
 from solver_modal.damping import rotor_damping_rotating
-from solver_modal.mbc import fixed_frame, mbc_basis
 from solver_modal.geometry import build_model
+from solver_modal.mbc import fixed_frame, mbc_basis
 from solver_modal.trim import solve_trim
 
 FIG3 = "fig03_single_load_path[delta3_deg=-15]"

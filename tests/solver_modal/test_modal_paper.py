@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from modal_testing import analyzed, flutter_speed, follow
 
 FIG3 = "fig03_single_load_path[delta3_deg={}]"
@@ -100,8 +99,9 @@ def test_fig6_wing_beam_is_the_mode_that_goes_unstable(accounting, band):
 def test_inflow_model_hardly_matters():
     """Paper: CAMRAD II used uniform inflow, RCAS none, and 'the results are essentially identical'.
     2 kt is docs/design.md's flutter-speed tolerance between codes."""
-    import solver_modal
     from modal_testing import subcase, variant, zero_crossing
+
+    import solver_modal
 
     sc = subcase(FIG3.format(-15))
     res = solver_modal.analyze(variant(sc, aero=dict(inflow="none")))
@@ -112,8 +112,9 @@ def test_inflow_model_hardly_matters():
 @pytest.mark.parametrize("blades", [4, 5])
 def test_other_blade_counts_trim_and_give_a_pylon_mode(blades):
     """Any N >= 3 works: same blade, N blades; the trim converges and the pylon mode is tracked."""
-    import solver_modal
     from modal_testing import subcase, variant
+
+    import solver_modal
 
     sc = variant(subcase(FIG4.format(-15)), speeds_kt=[60.0, 120.0], rotor=dict(blade_count=blades))
     res = solver_modal.analyze(sc)

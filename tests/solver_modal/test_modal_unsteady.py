@@ -8,13 +8,13 @@ import functools
 
 import numpy as np
 import pytest
-from scipy.optimize import brentq
-
-import solver_modal
 from modal_testing import subcase, variant
-from solver_modal.unsteady import LIFT_DEFICIENCY_FITS, deficiency
+from scipy.optimize import brentq
 from test_modal_fig07 import FIG7, beam_flutter
 from typical_section import Section, pk_roots, solver_roots, theodorsen
+
+import solver_modal
+from solver_modal.unsteady import LIFT_DEFICIENCY_FITS, deficiency
 
 REDUCED_FREQUENCIES = np.linspace(1e-3, 2.0, 2000)
 

@@ -165,7 +165,7 @@ def pk_roots(section: Section, speed: float, iterations: int = 200) -> np.ndarra
         for _ in range(iterations):
             k = abs(p.imag) * b / speed
 
-            def det(z):
+            def det(z, k=k):
                 return np.linalg.det(z * z * M + K + aero(z, k))
 
             # Newton on the determinant at fixed k

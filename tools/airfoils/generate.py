@@ -202,7 +202,7 @@ def main(argv: list[str] | None = None) -> int:
         "--validation-out", type=Path, default=None, help="directory for the NACA 64-208 validation table"
     )
     parser.add_argument(
-        "--date", default=dt.datetime.now(dt.timezone.utc).date().isoformat(),
+        "--date", default=dt.datetime.now(dt.UTC).date().isoformat(),
         help="date written into the provenance notes (default: today, UTC)",
     )
     args = parser.parse_args(argv)

@@ -41,7 +41,7 @@ def error(log_poles: np.ndarray) -> np.ndarray:
 def fit(n: int) -> tuple[np.ndarray, np.ndarray, float]:
     x = np.log(np.geomspace(0.01, 1.0, n))
     for power in (2, 4, 8, 16):
-        x = least_squares(lambda y: error(y) ** (power / 2), x, xtol=1e-12, ftol=1e-12).x
+        x = least_squares(lambda y, power=power: error(y) ** (power / 2), x, xtol=1e-12, ftol=1e-12).x
     poles = np.sort(np.exp(x))
     return poles, residues(poles), float(error(np.log(poles)).max())
 

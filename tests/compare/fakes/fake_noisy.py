@@ -1,8 +1,7 @@
 """Fake solver that answers like fake_modal after numpy warns (an overflow), as a solver on bad input does."""
 
-import numpy as np
-
 import fake_modal
+import numpy as np
 
 
 def analyze(subcase):
