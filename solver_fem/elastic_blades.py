@@ -37,7 +37,7 @@ SHEAR_TO_AXIAL_STIFFNESS = 10.0
 compliance scales as 1/GA; measured on the Table 4 blade at 742 RPM, GA = 10 EA -> 100 EA raises the
 frequencies below 1 kHz by at most 3.3e-5 (lag 2), so GA = 10 EA sits within ~4e-5 of the shear-rigid limit
 (GA = EA, the fe default, is 3.7e-4 from it and fails). Stiffer still only loses precision: it widens the
-spread of the model's roots (tests/solver_fem_rotor/test_elastic_blades.py checks the 10x step)."""
+spread of the model's roots (tests/solver_fem/rotor/test_elastic_blades.py checks the 10x step)."""
 
 
 START_SHEAR_TO_AXIAL_STIFFNESS = 1.0

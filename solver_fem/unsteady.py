@@ -17,7 +17,7 @@ has alpha_eff = alpha_34 = the quasi-steady angle: the trim is unchanged by the 
 
 Against the exact C(k) = H1(k) / (H1(k) + i H0(k)) (Hankel functions of the second kind) over k = 0-2:
 largest |C_J - C| 0.0145 (at k = 0.41), largest magnitude error 0.0129, largest phase error 1.31 deg (k = 0.44)
-(tests/solver_fem_rotor/test_unsteady_section.py).
+(tests/solver_fem/rotor/test_unsteady_section.py).
 """
 
 from __future__ import annotations

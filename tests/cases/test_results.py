@@ -6,6 +6,7 @@ import numpy as np
 import pandas as pd
 import pyarrow.parquet as pq
 import pytest
+from tolerance import assert_near_equal
 
 from cases import load_case
 from cases.results import VERSION, coordinate_names, make_result, multiblade_names, root_rows, write_table
@@ -26,7 +27,7 @@ def test_root_rows_keep_non_negative_imaginary_parts_and_real_roots():
     assert [r["frequency_hz"] for r in rows] == [0.0, 3 / (2 * math.pi), 10 / (2 * math.pi)]
     # damping ratio = -real / |lambda|: exact for these values
     assert rows[0]["damping_ratio"] == 1.0
-    assert rows[1]["damping_ratio"] == pytest.approx(-0.5 / math.hypot(0.5, 3), rel=1e-15)
+    assert_near_equal(rows[1]["damping_ratio"], -0.5 / math.hypot(0.5, 3), 1e-15, "the same formula, to rounding")
     assert rows[2]["shape_a_re"] == 1.0 and rows[2]["shape_b_re"] == 0.0
 
 

@@ -134,7 +134,7 @@ def test_precone_moves_the_pitch_lag_coupling_against_the_hinge_mechanism():
     at 180 kt (feathering about the horn section's own span axis, cases.results "pitch"): K_pz -0.0139 (0 deg),
     -0.0077 (2.5 deg), -0.0017 (5 deg), the change +0.0123 at 5 deg against a hinge estimate of -0.136.
     solver_fem's geometrically exact beams give the same change on the Fig. 7 model to 2 %
-    (tests/solver_fem_rotor/test_mount_coupling.py), so it is the model's, not one formulation's."""
+    (tests/solver_fem/rotor/test_mount_coupling.py), so it is the model's, not one formulation's."""
     sc0, base = fig12_trim(0.0)
     sc5, coned = fig12_trim(5.0)
     change = coned["pitch_lag_coupling"] - base["pitch_lag_coupling"]

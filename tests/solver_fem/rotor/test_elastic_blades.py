@@ -4,13 +4,11 @@ Rayleigh-Ritz oracle (tests/oracles), shear stiffness, numerics read, trim colum
 from __future__ import annotations
 
 import dataclasses
-import importlib.util
 import math
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
+from rotor_testing import blade_oracle, variant
 
 import solver_fem
 import solver_fem.elastic_blades as elastic_blades
@@ -25,29 +23,6 @@ FAN_742 = "fan_elastic_blade[rotor_speed_rpm=742.0]"
 FAN30_742 = "fan_elastic_blade_collective30[rotor_speed_rpm=742.0]"
 RPM = 742.0
 ORACLE_LABELS = ("flap 1", "lag 1", "torsion 1", "flap 2", "lag 2", "flap 3", "lag 3")
-
-
-def _oracle():
-    path = Path(__file__).resolve().parents[1] / "oracles" / "rotating_blade_oracle.py"
-    if "rotating_blade_oracle" not in sys.modules:
-        spec = importlib.util.spec_from_file_location("rotating_blade_oracle", path)
-        module = importlib.util.module_from_spec(spec)
-        sys.modules["rotating_blade_oracle"] = module
-        spec.loader.exec_module(module)
-    return sys.modules["rotating_blade_oracle"]
-
-
-def variant(name, *, fem=None, rotor=None, operating=None):
-    (s,) = resolve(name)
-    model = s.model
-    if rotor:
-        model = dataclasses.replace(model, rotor=dataclasses.replace(model.rotor, **rotor))
-    if operating:
-        model = dataclasses.replace(model, operating=dataclasses.replace(model.operating, **operating))
-    numerics = s.numerics
-    if fem:
-        numerics = dataclasses.replace(numerics, fem=dataclasses.replace(numerics.fem, **fem))
-    return dataclasses.replace(s, model=model, numerics=numerics)
 
 
 def collective_modes(result):
@@ -137,7 +112,7 @@ def test_element_counts_are_read():
 def _oracle_frequencies(collective_deg, rpm=RPM):
     # the outer bearing axially rigid along the yoke's section axis, as docs/design.md measures it (the oracle's
     # default holds it along the hub's), and linearized about the static pitch deflection at collective
-    modes = _oracle().table4_blade_frequencies(rpm, collective_deg, n_modes=9, outer_bearing_axis="yoke",
+    modes = blade_oracle().table4_blade_frequencies(rpm, collective_deg, n_modes=9, outer_bearing_axis="yoke",
                                                 about_static_pitch=True)
     return np.sort([modes.frequencies_hz[modes.labels.index(label)] for label in ORACLE_LABELS])
 

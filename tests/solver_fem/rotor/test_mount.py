@@ -5,13 +5,11 @@ the geometry itself (where the nodes, horn and swashplate end sit)."""
 
 from __future__ import annotations
 
-import dataclasses
 import math
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
+from rotor_testing import blade_oracle, variant
 
 import solver_fem
 from cases import resolve
@@ -23,26 +21,13 @@ from solver_fem.rotor_layout import E_X
 from solver_fem.stability import analyze_stability
 from solver_fem.trim import quasi_static_predictor, set_flight, steady_trim, vacuum_equilibrium, zero_torque_trim
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "oracles"))
-from rotating_blade_oracle import table4_static_coning  # noqa: E402
+table4_static_coning = blade_oracle().table4_static_coning
 
 FIG3 = "fig03_single_load_path[delta3_deg=-15]"
 FIG4 = "fig04_dual_load_path[delta3_deg=-15]"
 FIG7 = "fig07_elastic_rotor"
 FAN_742 = "fan_elastic_blade[rotor_speed_rpm=742.0]"
 OMEGA = 742.0 * math.pi / 30.0
-
-
-def variant(name, *, speeds=None, rotor=None, operating=None):
-    (s,) = resolve(name)
-    model = s.model
-    if rotor:
-        model = dataclasses.replace(model, rotor=dataclasses.replace(model.rotor, **rotor))
-    if operating:
-        model = dataclasses.replace(model, operating=dataclasses.replace(model.operating, **operating))
-    if speeds is not None:
-        model = dataclasses.replace(model, operating=dataclasses.replace(model.operating, speeds_kt=tuple(speeds)))
-    return dataclasses.replace(s, model=model)
 
 
 # ----- geometry --------------------------------------------------------------------------------------------------

@@ -7,6 +7,7 @@ import math
 
 import numpy as np
 import pytest
+from tolerance import assert_near_equal
 
 import solver_fem.fe as fe
 from cases import resolve
@@ -95,9 +96,10 @@ def test_rotor_and_mast_mass():
     for name in (FIG3, FIG4):
         rotor = build_fe_rotor(resolve(name)[0])
         hub_and_blades, mast = _rigid_bodies(rotor.model)
-        # the rotor carries 8.64 lb once (Table 1); the mast 0.01 lb/in over 48 in
-        assert hub_and_blades.mass.sum() == pytest.approx(rotor_weight_mass(), rel=1e-12)
-        assert mast.mass.sum() == pytest.approx(0.48 / GRAVITY_IN_PER_S2, rel=1e-12)
+        assert_near_equal(hub_and_blades.mass.sum(), rotor_weight_mass(), 1e-12,
+                          "the rotor carries 8.64 lb once (Table 1): exact but for the sum's rounding")
+        assert_near_equal(mast.mass.sum(), 0.48 / GRAVITY_IN_PER_S2, 1e-12,
+                          "the mast: 0.01 lb/in over 48 in (Table 1), exact but for the sum's rounding")
 
 
 def test_gimbal_modes_in_vacuum_sit_at_nu_plus_minus_one():

@@ -4,13 +4,11 @@ tables")."""
 
 from __future__ import annotations
 
-import importlib.util
 import math
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
+from rotor_testing import sibling
 from scipy.interpolate import RegularGridInterpolator
 
 import solver_fem.fe as fe
@@ -20,16 +18,7 @@ from solver_fem.airfoil_tables import BREAKPOINT_TOLERANCE, TableSections
 from solver_fem.fe_rotor import build_fe_rotor
 from solver_fem.trim import zero_torque_trim
 
-
-def _load(name):
-    spec = importlib.util.spec_from_file_location(f"solver_fem_rotor_{name}", Path(__file__).with_name(f"{name}.py"))
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module
-    spec.loader.exec_module(module)
-    return module
-
-
-H = _load("aero_cases")
+H = sibling("aero_cases")
 STEP = 1e-30
 FIG6 = "fig06_rigid_rotor_wing[rotor_mass_accounting=remove_lumped_mass]"
 

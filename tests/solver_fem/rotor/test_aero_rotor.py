@@ -7,29 +7,19 @@ from __future__ import annotations
 
 import dataclasses
 import functools
-import importlib.util
 import math
-import sys
 from pathlib import Path
 
 import numpy as np
-import pytest
+from rotor_testing import sibling
+from tolerance import assert_near_equal
 
 import solver_fem
 from solver_fem.fe_rotor import build_fe_rotor, stability_state
 from solver_fem.stability import Tangents
 from solver_fem.trim import set_flight, zero_torque_trim
 
-
-def _load(name):
-    spec = importlib.util.spec_from_file_location(f"solver_fem_rotor_{name}", Path(__file__).with_name(f"{name}.py"))
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module
-    spec.loader.exec_module(module)
-    return module
-
-
-H = _load("aero_cases")
+H = sibling("aero_cases")
 FIG6 = "fig06_rigid_rotor_wing[rotor_mass_accounting=remove_lumped_mass]"
 SPEEDS = (60.0, 180.0)          # low and near flutter: the lag/beam veering region and the crossing region
 
@@ -83,11 +73,12 @@ def test_unsteady_model_leaves_the_trim_unchanged_and_its_states_steady():
     trim = zero_torque_trim(rotor, sc, 180.0)
     assert trim.converged
     quasi = linear_fig7().trim.set_index("speed_kt").loc[180.0]
-    # the trim tolerance: |mean torque| < 1e-3 in-lb with dQ/dtheta ~ 2e3 in-lb/rad leaves the collective
-    # defined to ~5e-7 rad (3e-5 deg); measured: the same collective to the last digit, thrust within 6e-14
-    # (the march's rate noise alone: the predictor, at zero rates, is the quasi-steady one exactly)
-    assert abs(math.degrees(trim.collective_rad) - quasi["commanded_collective_deg"]) < 3e-5
-    assert trim.thrust_lb == pytest.approx(quasi["thrust_lb"], rel=1e-6)
+    # measured: the same collective to the last digit, thrust within 6e-14 (the march's rate noise alone: the
+    # predictor, at zero rates, is the quasi-steady one exactly)
+    assert_near_equal(math.degrees(trim.collective_rad), quasi["commanded_collective_deg"], 3e-5,
+                      "the trim tolerance: |mean torque| < 1e-3 in-lb with dQ/dtheta ~ 2e3 in-lb/rad leaves the "
+                      "collective defined to ~5e-7 rad (3e-5 deg)", absolute=True)
+    assert_near_equal(trim.thrust_lb, quasi["thrust_lb"], 1e-6, "the same trim tolerance, on the thrust")
     # alpha_34 at every recorded step of the last revolution: steady to the march's noise (bounded by rates of
     # ~1e-8 Omega: b theta' / U ~ 1e-10 rad; measured 8e-15), a millionth of the angles (up to 0.06 rad)
     angles = np.array([np.real(rotor.aero.steady_loads(rotor.model, s).alpha_34).ravel() for s in trim.states])
@@ -133,7 +124,8 @@ def test_state_coupling_agrees_with_fe_tangents():
     assert np.abs((slaved.mass - kept.mass).toarray()).max() == 0.0
     # the states' rates (U / b) b_j at trim: positive, the slower lag 0.0455 / 0.3 of the faster
     assert (coupling.rate > 0).all()
-    assert coupling.rate[0] / coupling.rate[1] == pytest.approx(0.0455 / 0.3, rel=1e-12)
+    assert_near_equal(coupling.rate[0] / coupling.rate[1], 0.0455 / 0.3, 1e-12,
+                      "the same U / b scales both: their ratio is Jones' pole ratio to rounding")
 
 
 def test_aero_state_roots_are_counted_and_stable():

@@ -2,7 +2,7 @@
 quasi-steady aerodynamics, Table 3 airframe), in both solvers, until solver_fem runs the C81 tables and unsteady
 aerodynamics Figs. 11 and 12 use.
 
-    PYTHONPATH=. python tests/solver_fem_rotor/mount_trend_study.py [fem|modal|both] [out.csv]
+    PYTHONPATH=. python tests/solver_fem/rotor/mount_trend_study.py [fem|modal|both] [out.csv]
 
 For each member (undersling -1.92 / -0.96 / 0 / +0.96 / +1.92 in at zero precone; precone 0 / 2.5 / 5 deg at
 zero undersling) it prints the wing-beam flutter speed (first stable-to-unstable crossing of the root with the

@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+from tolerance import assert_near_equal
 
 from cases import resolve
 from cases.schema import PitchLink
@@ -39,16 +40,17 @@ def test_collective_changes_delta3_and_control_stiffness_as_design_states():
     assert link.effective_delta3_deg(theta) == pytest.approx(-17.5, abs=0.1)
     ratio = link.control_stiffness_in_lb_per_rad(theta) / link.control_stiffness_in_lb_per_rad(0.0)
     assert ratio == pytest.approx(0.72, abs=0.01)
-    # the link keeps its length: swashplate end travels along the shaft only
     horn, swash = link.horn_point(theta), link.swashplate_point(theta)
-    assert np.linalg.norm(horn - swash) == pytest.approx(12.0, rel=1e-14)
+    assert_near_equal(np.linalg.norm(horn - swash), 12.0, 1e-14,
+                      "the link keeps its length (the swashplate end travels along the shaft only): to rounding")
     assert link.commanded_collective_rad(float(link.swashplate_axial_in(theta))) == pytest.approx(theta, abs=1e-12)
 
 
 def test_zero_collective_control_stiffness_is_k_times_horn_arm_squared():
     link = PitchLinkGeometry.from_case(PitchLink(delta3_deg=-15.0, stiffness_lb_per_in=975.0))
-    # the link is parallel to the shaft at zero collective, so the arm is the chordwise offset exactly
-    assert link.control_stiffness_in_lb_per_rad(0.0) == pytest.approx(975.0 * link.chordwise_in**2, rel=1e-12)
+    assert_near_equal(link.control_stiffness_in_lb_per_rad(0.0), 975.0 * link.chordwise_in**2, 1e-12,
+                      "the link is parallel to the shaft at zero collective, so the arm is the chordwise offset "
+                      "exactly; the stiffness is a derivative of the link geometry, exact to its rounding")
 
 
 def test_panels_are_seventeen_equal_strips_from_the_root_cutout():

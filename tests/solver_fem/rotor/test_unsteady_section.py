@@ -19,6 +19,7 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 from scipy.special import hankel2
+from tolerance import assert_near_equal
 
 from solver_fem import unsteady
 from solver_fem.aero import LiftingLine, SectionMotion
@@ -191,15 +192,14 @@ def test_exact_reference_reproduces_the_literature_flutter_speed():
 def test_section_flutter_speed(section):
     harness = section_flutter_speed(**section)
     # 1. the harness is solver_fem's section model with Jones' C(k): it must match the exact flutter solution
-    #    of Theodorsen's equations with that same C_J(k) (both exact at a harmonic flutter point) to the
-    #    root finders' precision (measured 1e-15); a wrong apparent-mass term, pitch-rate arm or state
-    #    coupling moves it by far more than 1e-8
+    #    of Theodorsen's equations with that same C_J(k) (both exact at a harmonic flutter point)
     jones = flutter_reduced_speed(**section, deficiency=unsteady.lift_deficiency)
-    assert harness == pytest.approx(jones, rel=1e-8)
+    assert_near_equal(harness, jones, 1e-8, "the root finders' precision (measured 1e-15); a wrong apparent-mass "
+                      "term, pitch-rate arm or state coupling moves it by far more")
     # 2. against the exact Theodorsen function the difference is the realization's: Jones' C(k) within 0.0145
     #    of C lowers these flutter speeds by 0.62 % and 0.41 % (measured: Hodges-Pierce 2.17036 against
     #    2.18391, a = -1/2 3.70040 against 3.71559); bounded at 1 %, which a realization error of the size
     #    stated would not reach and a C(k) off by a few % would exceed
     exact = flutter_reduced_speed(**section)
-    assert harness == pytest.approx(exact, rel=1e-2)
+    assert_near_equal(harness, exact, 1e-2, "Jones' realization of C(k) (measured 0.4-0.6 %)")
     assert harness < exact

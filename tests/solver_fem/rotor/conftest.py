@@ -8,12 +8,16 @@ the angular named coordinates (radians only, so units do not bias the share).
 
 from __future__ import annotations
 
-import functools
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from cases import resolve
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))   # rotor_testing, the helpers shared by the test files
+from rotor_testing import sibling  # noqa: E402
 
 ANGULAR = ("pylon_pitch", "wing_beam", "wing_chord", "wing_torsion", "pylon_yaw", "gimbal_1c", "gimbal_1s",
            "pitch_0", "pitch_1c", "pitch_1s")
@@ -83,26 +87,10 @@ def dominant_coordinate(result, speed_kt: float, frequency_hz: float):
     return max(mags, key=mags.get)
 
 
-@functools.cache
-def load_oracle():
-    """tests/solver_fem_rotor/minimal_coordinate_rotor.py as a module (the test tree is not a package)."""
-    import importlib.util
-    import pathlib
-    import sys
-
-    name = "solver_fem_rotor_minimal_coordinate_oracle"
-    path = pathlib.Path(__file__).with_name("minimal_coordinate_rotor.py")
-    spec = importlib.util.spec_from_file_location(name, path)
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[name] = module          # dataclasses look their module up while the file executes
-    spec.loader.exec_module(module)
-    return module
-
-
 @pytest.fixture
 def oracle():
     """The minimal-coordinate rotor model (the former production model), the independent oracle."""
-    return load_oracle()
+    return sibling("minimal_coordinate_rotor")
 
 
 @pytest.fixture

@@ -3,7 +3,7 @@
 import re
 from pathlib import Path
 
-README = Path(__file__).resolve().parents[2] / "solver_fem" / "fe" / "README.md"
+README = Path(__file__).resolve().parents[3] / "solver_fem" / "fe" / "README.md"
 
 
 def test_readme_example_runs():

@@ -1,5 +1,5 @@
 """Cross-check of the production rotor (assembled from solver_fem.fe elements) against the independent
-minimal-coordinate oracle (tests/solver_fem_rotor/minimal_coordinate_rotor.py, the former production model).
+minimal-coordinate oracle (tests/solver_fem/rotor/minimal_coordinate_rotor.py, the former production model).
 
 Same physics, two formulations: fe nodes with six DOFs, rigid components as constraints eliminated with
 explicit coordinates, assembled tangents, fe's generalized-alpha march; against hand-written rigid-body
