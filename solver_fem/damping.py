@@ -52,14 +52,21 @@ def rotor_damping(rotor: FeRotor, state: fe.State, zeta: float):
         f.enabled = enabled
         if saved is not None:
             rotor.damping_group.damping[:] = saved
-    mass = 0.5 * (mass + mass.T)
-    stiff = 0.5 * (stiff + stiff.T)
-    values, shapes = la.eigh(stiff, mass)
-    omega = np.sqrt(np.clip(values, 0.0, None))
-    mp = mass @ shapes
-    result = (mp @ np.diag(2.0 * zeta * omega) @ mp.T, omega)
+    result = modal_damping(mass, stiff, zeta)
     rotor._damping_cache = (key, result)
     return result
+
+
+def modal_damping(mass: np.ndarray, stiffness: np.ndarray, zeta: float) -> tuple[np.ndarray, np.ndarray]:
+    """(C, omega): C = M Phi diag(2 zeta omega_i) Phi^T M on the modes of the symmetric parts of M and K (Phi
+    mass-normalized), and the modes' frequencies (rad/s, negative eigenvalues clipped to 0). The definition of
+    the rotor's structural damping, shared with the minimal-coordinate test oracle."""
+    mass = 0.5 * (mass + mass.T)
+    stiffness = 0.5 * (stiffness + stiffness.T)
+    values, shapes = la.eigh(stiffness, mass)
+    omega = np.sqrt(np.clip(values, 0.0, None))
+    mp = mass @ shapes
+    return mp @ np.diag(2.0 * zeta * omega) @ mp.T, omega
 
 
 def install_march_damping(rotor: FeRotor, state: fe.State, damping_z: np.ndarray) -> None:

@@ -37,7 +37,7 @@ from solver_fem.fe.rotations import cross, exp_map
 from solver_fem.lifting_line import BeamLiftingLine, RigidBladeLiftingLine
 from solver_fem.pitch_control import PitchControl, add_pitch_links
 from solver_fem.rotor_bodies import add_rigid_rotor_bodies
-from solver_fem.rotor_coordinates import BladeCoordinateLayout
+from solver_fem.rotor_coordinates import BladeCoordinateLayout, CoordinateOrder
 from solver_fem.rotor_joints import (
     DriveJoints,
     add_elastic_blade_bearings,
@@ -48,7 +48,7 @@ from solver_fem.rotor_layout import BladeNodes, RotorNodes, blade_directions, hu
 
 
 @dataclass
-class FeRotor:
+class FeRotor(CoordinateOrder):
     """An fe.Model of one sub-case's rotor and airframe plus the bookkeeping the analysis needs."""
 
     model: fe.Model
@@ -78,16 +78,8 @@ class FeRotor:
         return [] if self.airframe_held else self.airframe.names
 
     @property
-    def n_airframe(self) -> int:
-        return len(self.airframe_names)
-
-    @property
     def dofs_per_blade(self) -> int:
         return self.coordinates.per_blade
-
-    @property
-    def n_coordinates(self) -> int:
-        return self.n_airframe + 2 + self.blade_count * self.dofs_per_blade
 
     @property
     def rotor_nodes(self) -> np.ndarray:

@@ -42,6 +42,20 @@ def blade_axes(kind: str, span, lead, rotation: int) -> np.ndarray:
     return np.stack([-rotation * span, rotation * lead, -rotation * axial])
 
 
+class CoordinateOrder:
+    """The order of a rotor model's coordinates: the airframe's (airframe_names), the gimbal's two tilts, then
+    blade k's dofs_per_blade for k = 0 .. blade_count - 1. Shared by FeRotor and the minimal-coordinate test
+    oracle (tests/solver_fem/rotor), which define those three attributes."""
+
+    @property
+    def n_airframe(self) -> int:
+        return len(self.airframe_names)
+
+    @property
+    def n_coordinates(self) -> int:
+        return self.n_airframe + 2 + self.blade_count * self.dofs_per_blade
+
+
 @dataclass(frozen=True)
 class BladeCoordinateLayout:
     """Per blade: the node, kind and axis index (into blade_axes) of each coordinate, in order."""

@@ -26,14 +26,17 @@ import scipy.linalg as la
 from cases.constants import GRAVITY_IN_PER_S2
 from cases.errors import UnsupportedFeature
 from cases.loader import SubCase
-from cases.results import multiblade_parts
+from cases.results import multiblade_parts, parse_coordinate
 from solver_fem import mbc
 from solver_fem.aero import LiftingLine, airspeed_in_per_s, density_lb_s2_per_in4, momentum_inflow_in_per_s
+from solver_fem.damping import modal_damping  # the damping's definition: shared with production
 from solver_fem.fe.integrator import GeneralizedAlpha
 from solver_fem.fe.rotations import exp_map
 from solver_fem.fe_rotor import check_supported  # the scope check, not physics: shared with production
 from solver_fem.pitch_link import PitchLinkGeometry
+from solver_fem.rotor_coordinates import CoordinateOrder  # the coordinate order: shared with production
 from solver_fem.stability import state_space  # first-order form of M, C, K: shared with production
+from solver_fem.trim import TrimResult as ProductionTrimResult  # the trim record: shared with production
 
 # ====================================================================================================
 # integrator: Generalized-alpha steps for a residual r(q, q', q'', t) = 0 in minimal coordinates (modified Newton).
@@ -159,7 +162,7 @@ def _segment_inertia(e_r, e_t, start_in, end_in, mass_per_in, flap_inertia, chor
 
 
 @dataclass
-class RotorModel:
+class RotorModel(CoordinateOrder):
     """The assembled multibody model of one sub-case (see the module docstring)."""
 
     subcase_id: str
@@ -207,10 +210,6 @@ class RotorModel:
 
     # ----- layout -----------------------------------------------------------------------------
     @property
-    def n_airframe(self) -> int:
-        return len(self.airframe_names)
-
-    @property
     def gimbal_slice(self) -> slice:
         return slice(self.n_airframe, self.n_airframe + 2)
 
@@ -220,7 +219,7 @@ class RotorModel:
 
     @property
     def n_dofs(self) -> int:
-        return self.n_airframe + 2 + self.blade_count * self.dofs_per_blade
+        return self.n_coordinates
 
     @property
     def rotor_dofs(self) -> np.ndarray:
@@ -693,12 +692,7 @@ def rotor_damping_matrix(model: RotorModel, q, collective_rad: float, zeta: floa
     if cached is not None and cached[0] == key:
         return cached[1]
     m, _, k = rotating_rotor_matrices(model, q, collective_rad)
-    m = 0.5 * (m + m.T)
-    k = 0.5 * (k + k.T)
-    eigenvalues, shapes = la.eigh(k, m)
-    omega = np.sqrt(np.clip(eigenvalues, 0.0, None))
-    mp = m @ shapes
-    result = (mp @ np.diag(2.0 * zeta * omega) @ mp.T, omega)
+    result = modal_damping(m, k, zeta)            # the damping's definition, imported (its matrices are ours)
     model._damping_cache = (key, result)
     return result
 
@@ -740,26 +734,15 @@ def _from_hub_axes(model, matrix, t):
 
 
 @dataclass
-class TrimResult:
-    status: str
-    speed_kt: float
-    collective_rad: float
-    inflow_in_per_s: float
-    revolutions: int
-    periodicity_residual: float
-    torque_residual_in_lb: float
-    thrust_lb: float
-    pitch_075_rad: float
-    predictor_collective_rad: float
+class TrimResult(ProductionTrimResult):
+    """Production's trim record (the same columns), with this model's last revolution in minimal coordinates
+    in place of fe states (`states` stays empty)."""
+
     newton_iterations: int = 0
     times: np.ndarray = field(default_factory=lambda: np.zeros(0))
     q: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
     v: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
     acc: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
-
-    @property
-    def converged(self) -> bool:
-        return self.status == "converged"
 
 
 def _full(model: RotorModel, rotor_values, rows=None):
@@ -998,16 +981,16 @@ def named_projection(model: RotorModel, trim_q_rotor_blade, coordinate_names):
     rows = []
     for name in coordinate_names:
         row = np.zeros(n)
-        if name in model.airframe_names:
+        coordinate = parse_coordinate(name)
+        if coordinate.kind == "airframe":
             row[model.airframe_names.index(name)] = 1.0
         elif name == "gimbal_1c":
             row[na] = -1.0
         elif name == "gimbal_1s":
             row[na + 1] = -float(model.rotation)
         else:
-            quantity, harmonic = name.split("_", 1)
-            measure = ("flap", "lag", "pitch").index(quantity)
-            j = labels.index(harmonic)
+            measure = ("flap", "lag", "pitch").index(coordinate.quantity)
+            j = labels.index(coordinate.part)
             for dof in range(nb):
                 row[na + 2 + dof * nblades + j] = d[measure, dof]
         rows.append(row)
