@@ -17,7 +17,10 @@ directory for the formulation and a worked example):
   consistent_accelerations (integrator.py), NewtonSettings and
   ConvergenceError (newton.py);
 - linearize, eigensolution (linearize.py); kinetic_energy, strain_energy
-  (energy.py).
+  (energy.py);
+- ElementGroup, ConstraintGroup (protocols.py): the interface every element
+  group offers Model.add and the assembly (node_ids, scalar_ids, terms; and
+  the constraint equations).
 """
 
 from solver_fem.fe.assembly import Evaluation, constraint_jacobian, evaluate
@@ -32,12 +35,14 @@ from solver_fem.fe.linearize import Eigensolution, Linearization, LinearizationE
 from solver_fem.fe.loads import NodalLoads
 from solver_fem.fe.model import DOFS_PER_NODE, Frame, Model, State
 from solver_fem.fe.newton import ConvergenceError, NewtonSettings
+from solver_fem.fe.protocols import ConstraintGroup, ElementGroup
 from solver_fem.fe.static import solve_static
 from solver_fem.fe.superelement import ModalSuperElement
 
 __all__ = [
-    "AxialSprings", "BeamElements", "BeamPointLoads", "BeamSection", "ConvergenceError", "Connectors", "DOFS_PER_NODE",
-    "Eigensolution", "Evaluation", "Frame", "GeneralizedAlpha", "LinearDamping", "Linearization",
+    "AxialSprings", "BeamElements", "BeamPointLoads", "BeamSection", "ConvergenceError", "Connectors",
+    "ConstraintGroup", "DOFS_PER_NODE",
+    "Eigensolution", "ElementGroup", "Evaluation", "Frame", "GeneralizedAlpha", "LinearDamping", "Linearization",
     "LinearizationError",
     "ModalSuperElement", "Model", "NewtonSettings", "NodalLoads", "RigidBodies", "State", "beam_nodes",
     "bearing", "consistent_accelerations", "constant_velocity_joint", "constraint_jacobian", "driven_joint",

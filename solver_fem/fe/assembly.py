@@ -11,13 +11,22 @@ and the stiffness the derivative of G^T lambda at fixed lambda, which is the
 geometric stiffness of the constraint forces. Nothing is penalized.
 """
 
+from __future__ import annotations
+
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 import scipy.sparse as sp
 
 from solver_fem.fe.differentiation import COMPLEX_STEP, RELATIVE_STEP, batched_jacobian
 from solver_fem.fe.kinematics import FrameBlock
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+
+    from solver_fem.fe.model import Model, State
+    from solver_fem.fe.protocols import ElementGroup
 
 
 @dataclass
@@ -190,7 +199,7 @@ def _add_constraints(scatter, constraint_scatter, constraint_values, group, bloc
                                                                      steps, closed_form))
 
 
-def constraint_jacobian(model, state):
+def constraint_jacobian(model: Model, state: State) -> sp.csr_matrix:
     """G alone (sparse, n_constraints x n_dofs): the constraint groups' Jacobians, nothing else assembled."""
     scatter = _Scatter(model.n_dofs)
     frame_data = FrameBlock.frame_data(model, state.time_s)
@@ -203,7 +212,8 @@ def constraint_jacobian(model, state):
     return scatter.matrix("G", n_rows=model.n_constraints)
 
 
-def evaluate(model, state, tangents=True, kinds=TANGENT_KINDS, groups=None):
+def evaluate(model: Model, state: State, tangents: bool = True, kinds: Sequence[str] = TANGENT_KINDS,
+             groups: Sequence[ElementGroup] | None = None) -> Evaluation:
     """Evaluation of the model at state (tangent matrices only if tangents, and of those only the kinds
     asked for: a static Newton iteration needs the stiffness alone; the others are then zero). groups, if
     given, restricts it to those element groups (the others contribute nothing, their constraint rows stay

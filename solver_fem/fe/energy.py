@@ -4,9 +4,16 @@ Kinetic energy uses inertial velocities (so in a rotating frame it contains
 the frame's spin); strain energy sums every elastic element's 1/2 s^T C s.
 """
 
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from solver_fem.fe.kinematics import FrameBlock
+
+if TYPE_CHECKING:
+    from solver_fem.fe.model import Model, State
 
 
 def _sum(model, state, method):
@@ -19,11 +26,11 @@ def _sum(model, state, method):
     return total
 
 
-def kinetic_energy(model, state):
+def kinetic_energy(model: Model, state: State) -> float:
     """Sum of the kinetic energies of all groups that carry inertia."""
     return _sum(model, state, "kinetic_energy")
 
 
-def strain_energy(model, state):
+def strain_energy(model: Model, state: State) -> float:
     """Sum of the strain energies of all elastic groups."""
     return _sum(model, state, "strain_energy")

@@ -20,13 +20,21 @@ beta h^2 K + gamma h C + (1 - alpha_m)/(1 - alpha_f) M (scaled by beta h^2),
 and on scaled constraint multipliers beta h^2 lambda (index-3 constraints).
 """
 
+from __future__ import annotations
+
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 import scipy.linalg as la
 
 from solver_fem.fe.assembly import evaluate
 from solver_fem.fe.newton import ConvergenceError, NewtonSettings, SaddlePointFactorization, increment_size
+
+if TYPE_CHECKING:
+    from collections.abc import Callable
+
+    from solver_fem.fe.model import Model, State
 
 
 @dataclass(frozen=True)
@@ -56,7 +64,7 @@ class GeneralizedAlpha:
         return 0.25 * (1.0 - self.alpha_m + self.alpha_f) ** 2
 
 
-def consistent_accelerations(model, state):
+def consistent_accelerations(model: Model, state: State) -> State:
     """State with rate derivatives (and multipliers) that satisfy the equations of motion.
 
     Solves M vdot + G^T lambda = -r(q, v, 0), G vdot = 0 (constraints at rest
@@ -92,8 +100,9 @@ class StepStatistics:
     tangents: int
 
 
-def integrate(model, state, time_step_s, n_steps, scheme=GeneralizedAlpha(1.0),
-              settings=NewtonSettings(), observe=None):
+def integrate(model: Model, state: State, time_step_s: float, n_steps: int,
+              scheme: GeneralizedAlpha = GeneralizedAlpha(1.0), settings: NewtonSettings = NewtonSettings(),
+              observe: Callable[[State], None] | None = None) -> tuple[State, StepStatistics]:
     """March n_steps from state; returns (final state, StepStatistics).
 
     state.accelerations must be consistent (see consistent_accelerations).

@@ -2,6 +2,8 @@
 
 The perturbation coordinates are p = (dx, dtheta) of every free DOF in its
 node's frame, with the configuration exp(skew(dtheta)) R. Their rates differ
+from __future__ import annotations
+
 from the angular velocity perturbation when the node already turns
 (omega = omega_0 + dtheta' - omega_0 x dtheta, to first order), which adds
 -skew(omega_0) and -skew(alpha_0) terms; about a state at rest in its frame
@@ -25,7 +27,7 @@ import scipy.linalg as la
 
 from solver_fem.fe.assembly import evaluate
 from solver_fem.fe.differentiation import RELATIVE_STEP
-from solver_fem.fe.model import DOFS_PER_NODE
+from solver_fem.fe.model import DOFS_PER_NODE, Model, State
 from solver_fem.fe.rotations import skew
 
 
@@ -127,7 +129,8 @@ def _independent_basis(constraint_jacobian, free, n_dofs):
     return free[independent], basis
 
 
-def linearize(model, state, method="tangent", step_check_tolerance=1e-5):
+def linearize(model: Model, state: State, method: str = "tangent",
+              step_check_tolerance: float = 1e-5) -> Linearization:
     """Linearization of the model's equations about state.
 
     step_check_tolerance (perturbation method): the largest allowed
@@ -188,7 +191,7 @@ def _undamped_symmetric_roots(linearization):
     return 1j * omega, vectors[:, positive]
 
 
-def eigensolution(linearization):
+def eigensolution(linearization: Linearization) -> Eigensolution:
     """Eigenvalues of the linearized system (generalized problem: massless DOFs allowed)."""
     roots = _undamped_symmetric_roots(linearization)
     if roots is None:

@@ -14,11 +14,17 @@ the node's frame, omega being the spatial angular velocity (skew(omega) =
 dR/dt R^T).
 """
 
+from __future__ import annotations
+
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from solver_fem.fe.rotations import exp_map
+
+if TYPE_CHECKING:
+    from solver_fem.fe.protocols import ElementGroup
 
 DOFS_PER_NODE = 6
 
@@ -63,7 +69,7 @@ class State:
     accelerations: np.ndarray
     multipliers: np.ndarray
 
-    def copy(self):
+    def copy(self) -> State:
         return State(
             self.time_s,
             self.positions.copy(),
@@ -74,7 +80,7 @@ class State:
             self.multipliers.copy(),
         )
 
-    def displaced(self, increment):
+    def displaced(self, increment: np.ndarray) -> State:
         """New state with configuration moved by a global DOF increment vector.
 
         Translations and scalars add; rotations compose on the left with the
@@ -108,7 +114,7 @@ class Model:
         self._arrays = {}  # reference arrays, rebuilt after nodes are added
 
     # ----- declaration -------------------------------------------------
-    def add_frame(self, angular_velocity_rad_per_s, origin=(0.0, 0.0, 0.0), orientation_at_t0=None):
+    def add_frame(self, angular_velocity_rad_per_s, origin=(0.0, 0.0, 0.0), orientation_at_t0=None) -> int:
         """Add a steadily rotating frame; returns its id."""
         orientation = np.eye(3) if orientation_at_t0 is None else np.asarray(orientation_at_t0, float)
         self.frames.append(
@@ -116,7 +122,7 @@ class Model:
         )
         return len(self.frames) - 1
 
-    def add_nodes(self, positions, rotations=None, frame=0):
+    def add_nodes(self, positions, rotations=None, frame: int = 0) -> np.ndarray:
         """Add nodes at frame-relative positions (n, 3) with triads (n, 3, 3); returns ids.
 
         A node's triad is its reference orientation: for a beam node, the
@@ -141,13 +147,13 @@ class Model:
         self._node_frames.extend([frame] * positions.shape[0])
         return np.arange(first, first + positions.shape[0])
 
-    def add_scalars(self, count):
+    def add_scalars(self, count: int) -> np.ndarray:
         """Add scalar generalized coordinates (e.g. modal); returns their scalar ids."""
         first = self.n_scalars
         self.n_scalars += count
         return np.arange(first, first + count)
 
-    def add(self, group):
+    def add(self, group: ElementGroup) -> ElementGroup:
         """Register an element group; returns it."""
         if group.node_ids.size and (group.node_ids.min() < 0 or group.node_ids.max() >= self.n_nodes):
             raise ValueError(f"{type(group).__name__} refers to nodes outside 0..{self.n_nodes - 1}")
@@ -191,7 +197,7 @@ class Model:
         """Reference node triads (n_nodes, 3, 3), frame-relative (read-only)."""
         return self._array("rotations", lambda: np.asarray(self._rotations, float).reshape(-1, 3, 3))
 
-    def node_dofs(self, node_ids):
+    def node_dofs(self, node_ids) -> np.ndarray:
         """Global DOF indices (n, 6) of nodes."""
         return DOFS_PER_NODE * np.asarray(node_ids)[..., None] + np.arange(DOFS_PER_NODE)
 
@@ -221,7 +227,7 @@ class Model:
     def n_constraints(self):
         return sum(count for _, _, count in self.constraint_rows)
 
-    def initial_state(self, time_s=0.0):
+    def initial_state(self, time_s: float = 0.0) -> State:
         """The reference configuration at rest, multipliers zero."""
         return State(
             time_s,

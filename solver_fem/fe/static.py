@@ -12,10 +12,12 @@ answer a large predicted rotation with a wild next iterate; near
 equilibrium the limit is inactive and convergence is quadratic.
 """
 
+from __future__ import annotations
+
 import numpy as np
 
 from solver_fem.fe.assembly import evaluate
-from solver_fem.fe.model import DOFS_PER_NODE
+from solver_fem.fe.model import DOFS_PER_NODE, Model, State
 from solver_fem.fe.newton import ConvergenceError, NewtonSettings, increment_size, solve_saddle_point
 
 
@@ -25,7 +27,8 @@ def _rotation_limited_scale(model, du, limit_rad):
     return 1.0 if largest <= limit_rad else limit_rad / largest
 
 
-def solve_static(model, state=None, load_steps=1, settings=NewtonSettings()):
+def solve_static(model: Model, state: State | None = None, load_steps: int = 1,
+                 settings: NewtonSettings = NewtonSettings()) -> State:
     """Equilibrium state, starting from state (default: the reference configuration)."""
     state = model.initial_state() if state is None else state.copy()
     state.velocities[:] = 0.0
