@@ -15,20 +15,26 @@ from typing import Any, NoReturn
 from cases import CaseError, load_case, paper_case_paths
 from cases.catalog import case_path, resolve, verification_case_paths
 from cases.loader import Case, SubCase
+from cases.results import VERSION
 
 from .commands import UsageError, add_engine_commands
 from .nastran_command import add_nastran_command
-from .runner import Interrupted
+from .runner import SOLVER_MODULES, Interrupted
+from .scope import refusals, runnable_by
 
 
 def _case_row(path, kind: str) -> dict:
     case = load_case(path)
+    solvers = runnable_by(case.subcases)       # "ready" only when every solver runs every sub-case
+    status = case.status if case.status != "ready" or len(solvers) == len(SOLVER_MODULES) else (
+        f"runs in {', '.join(solvers)} only" if solvers else "refused by every solver")
     return {
-        "id": case.id, "kind": kind, "figure": case.info.figure, "title": case.info.title, "status": case.status,
+        "id": case.id, "kind": kind, "figure": case.info.figure, "title": case.info.title, "status": status,
+        "solvers": solvers,
         "path": str(path), "extends": str(case.chain[-2]) if len(case.chain) > 1 else None,
         "followed_mode": case.reference.followed_mode if case.reference else None,
-        "subcases": [{"id": s.id, "status": s.status, "speeds_kt": list(s.model.operating.speeds_kt)}
-                     for s in case.subcases],
+        "subcases": [{"id": s.id, "status": s.status, "speeds_kt": list(s.model.operating.speeds_kt),
+                      "refused": {k: v for k, v in refusals(s).items() if v}} for s in case.subcases],
     }
 
 
@@ -138,6 +144,7 @@ class OneLineParser(argparse.ArgumentParser):
 
 def build_parser() -> argparse.ArgumentParser:
     parser = OneLineParser(prog="whirlpair", description=__doc__.splitlines()[0])
+    parser.add_argument("--version", action="version", version=f"%(prog)s {VERSION}")
     commands = parser.add_subparsers(dest="command", required=True)
     p = commands.add_parser("cases", help="list every paper case with its sub-cases")
     p.add_argument("--json", action="store_true", help="machine-readable listing")

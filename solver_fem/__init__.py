@@ -68,6 +68,14 @@ def aero_state_summary(roots) -> dict:
                 aero_state_least_damping=float(damping.min()) if roots.size else float("nan"))
 
 
+def check_supported(case: SubCase) -> None:
+    """Raise cases.UnsupportedFeature, naming the features, if this solver refuses the case (what analyze
+    checks before it computes anything; cheap: no model is built)."""
+    from solver_fem.fe_rotor import check_supported as check_rotor
+
+    check_rotor(case)
+
+
 def analyze(case: SubCase) -> Result:
     """Trim and stability of one sub-case at all of its airspeeds."""
     from solver_fem.fe_rotor import build_fe_rotor
@@ -109,4 +117,4 @@ def analyze(case: SubCase) -> Result:
     return make_result(case, SOLVER, eigen_rows, trim_rows, names, time.perf_counter() - started)
 
 
-__all__ = ["analyze", "UnsupportedFeature"]
+__all__ = ["analyze", "check_supported", "UnsupportedFeature"]

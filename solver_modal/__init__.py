@@ -28,7 +28,7 @@ from .mbc import fixed_frame, fixed_frame_states
 from .trim import Trim, solve_trim
 from .unsteady import mixed_state_terms, unsteady_blade
 
-__all__ = ["analyze", "analyze_point", "build_model", "solve_trim"]
+__all__ = ["analyze", "analyze_point", "build_model", "check_supported", "solve_trim"]
 
 IN_PER_S_PER_FT_PER_S = 12.0
 CONTINUATION_KT = 20.0
@@ -144,6 +144,17 @@ def _elastic_trim(model: SystemModel, case: SubCase, speed: float, history, blad
     if guess is None:
         guess = np.concatenate([blade.nodal(np.zeros(blade.n_dof), start), [0.0, 0.0]])
     return trim_on_modes(model, case, speed, guess[:-2], start + float(guess[-2]), float(guess[-1]), blade, jacobian)
+
+
+def check_supported(case: SubCase) -> None:
+    """Raise cases.UnsupportedFeature, naming the features, if this solver refuses the case (what analyze
+    checks before it computes anything; cheap: no model is built)."""
+    from .beam import _check_supported as check_beam
+    from .geometry import check_supported as check_model
+
+    check_model(case)
+    if case.model.rotor.blade_model == "elastic":
+        check_beam(case)
 
 
 def analyze(case: SubCase, **options) -> Result:
