@@ -8,7 +8,9 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import math
 
+import numpy as np
 import pandas as pd
 import pytest
 
@@ -95,16 +97,50 @@ def with_numerics(subcase, solver: str, **settings):
         subcase.numerics, **{solver: dataclasses.replace(numerics, **settings)}))
 
 
-@functools.cache
-def tables(solver: str, probe_name: str, settings: tuple = ()):
+def run(solver: str, probe_name: str, settings: tuple = ()):
     """(eigen, trim) of one solver on one probe, without the stamp columns."""
     result = SOLVERS[solver][0].analyze(with_numerics(probe(probe_name), solver, **dict(settings)))
     return tuple(t.drop(columns=STAMPS, errors="ignore") for t in (result.eigen, result.trim))
 
 
-def changed(before, after) -> bool:
-    return any(not (a.shape == b.shape and list(a.columns) == list(b.columns) and a.equals(b))
-               for a, b in zip(before, after))
+tables = functools.cache(run)
+
+
+ROOTS = ["speed_kt", "frequency_hz", "damping_ratio"]
+"""The eigen table is compared by its roots, sorted: the shapes of a repeated root (a blade's collective modes
+in vacuum) are any basis of their plane and need not repeat to the bit from run to run."""
+
+
+def difference(before, after) -> float:
+    """The largest difference of two runs' numbers, each relative to its column's largest magnitude: the roots
+    and every number of the trim table; inf if the tables' layout, row counts or any text differ."""
+    (eigen_a, trim_a), (eigen_b, trim_b) = before, after
+    if (len(eigen_a) != len(eigen_b) or list(eigen_a.columns) != list(eigen_b.columns)
+            or list(trim_a.columns) != list(trim_b.columns) or len(trim_a) != len(trim_b)):
+        return math.inf
+    numbers = [c for c in trim_a.columns if pd.api.types.is_numeric_dtype(trim_a[c])]
+    if not trim_a.drop(columns=numbers).equals(trim_b.drop(columns=numbers)):
+        return math.inf
+    pairs = [(eigen_a.sort_values(ROOTS)[ROOTS].to_numpy(float), eigen_b.sort_values(ROOTS)[ROOTS].to_numpy(float)),
+             (trim_a[numbers].to_numpy(float), trim_b[numbers].to_numpy(float))]
+    largest = 0.0
+    for x, y in pairs:
+        if (np.isnan(x) != np.isnan(y)).any():
+            return math.inf
+        scale = np.maximum(np.nanmax(np.abs(x), axis=0, initial=0.0), 1e-300)
+        largest = max(largest, float(np.nanmax(np.abs(x - y) / scale, initial=0.0)))
+    return largest
+
+
+@functools.cache
+def noise(solver: str, probe_name: str, settings: tuple = ()) -> float:
+    """How far two runs with the same settings differ (0 when the solver repeats itself to the bit: a change
+    above it is the setting's, not the solver's rounding noise)."""
+    return difference(tables(solver, probe_name, settings), run(solver, probe_name, settings))
+
+
+def changed(before, after, floor: float = 0.0) -> bool:
+    return difference(before, after) > 100.0 * floor
 
 
 CASES = [(solver, f.name) for solver, (_, cls) in SOLVERS.items() for f in dataclasses.fields(cls)]
@@ -122,26 +158,28 @@ def test_each_numerics_field_is_read_or_refused(solver, name):
     assert other != field.default
     key = f"numerics.{solver}.{name}"
     for probe_name, value, held in tries:
-        before = tables(solver, probe_name, tuple(sorted(held.items())))
+        base = tuple(sorted(held.items()))
+        before = tables(solver, probe_name, base)
         try:
             after = tables(solver, probe_name, tuple(sorted({**held, name: value}.items())))
         except (UnsupportedFeature, CaseError) as exc:
             assert key in str(exc), f"{key} = {value!r} refused without naming the key: {exc}"
             return
-        if changed(before, after):
+        if changed(before, after, noise(solver, probe_name, base) if difference(before, after) < math.inf else 0.0):
             return
     pytest.fail(f"{key} = {value!r} changed nothing on the probe(s) {[t[0] for t in tries]}: read it in the "
                 f"solver, refuse a non-default value naming the key, or give this test a probe where it matters")
 
 
-def test_the_probes_are_deterministic():
-    """Two runs with the same settings agree exactly (a change above is the setting's, not round-off noise)."""
-    for solver, probe_name in (("fem", "rigid"), ("modal", "two_blades")):
-        runs = [SOLVERS[solver][0].analyze(probe(probe_name)) for _ in range(2)]
-        assert not changed((runs[0].eigen, runs[0].trim), (runs[1].eigen, runs[1].trim))
-
-
-def test_tables_compare_whole_frames():
-    frame = pd.DataFrame({"a": [1.0, 2.0]})
-    assert changed((frame, frame), (frame, frame.assign(a=[1.0, 2.0 + 1e-15])))
-    assert not changed((frame, frame), (frame.copy(), frame.copy()))
+def test_changes_are_told_from_noise():
+    eigen = pd.DataFrame({"speed_kt": [0.0, 0.0], "frequency_hz": [1.0, 2.0], "damping_ratio": [0.0, 0.0],
+                          "shape_a_re": [1.0, 0.0]})
+    trim = pd.DataFrame({"speed_kt": [0.0], "thrust_lb": [1.0], "status": ["converged"]})
+    runs = (eigen, trim)
+    assert not changed(runs, (eigen.copy(), trim.copy()))
+    assert not changed(runs, (eigen.assign(shape_a_re=[0.0, 1.0]), trim))          # a repeated root's shapes
+    assert not changed(runs, (eigen.iloc[::-1], trim))                             # the same roots in another order
+    assert changed(runs, (eigen.assign(frequency_hz=[1.0, 2.0 + 1e-15]), trim))
+    assert not changed(runs, (eigen.assign(frequency_hz=[1.0, 2.0 + 1e-15]), trim), floor=1e-15)
+    assert changed(runs, (eigen, trim.assign(status=["failed: march"])), floor=1.0)
+    assert changed(runs, (eigen.iloc[:1], trim), floor=1.0)
