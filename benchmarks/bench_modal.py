@@ -28,7 +28,7 @@ RIGID = "fig03_single_load_path[delta3_deg=-15]"
 ELASTIC = "fig07_elastic_rotor"
 UNSTEADY = "fig09_unsteady_aero"
 TARGETS = {RIGID: (10.0, 0.2), ELASTIC: (20.0, 0.5), UNSTEADY: (None, None)}
-"""Per case: one operating point (ms) and the sweep (s) the issues set."""
+"""Per case: one operating point (ms) and the sweep (s) set as targets."""
 
 
 def _median_time(fn, repeats: int) -> tuple[float, float]:

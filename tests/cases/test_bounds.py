@@ -1,4 +1,4 @@
-"""Issue 16, case values: nonsense values are refused at load with the file, key, value, bound and its reason."""
+"""Case values: nonsense values are refused at load with the file, key, value, bound and its reason."""
 
 import dataclasses
 import math
@@ -10,7 +10,7 @@ from cases.catalog import VERIFICATION_DIR
 
 from .conftest import MINIMAL
 
-INT64_MAX = 9223372036854775807   # 9.2e18, the overflowed integer the issue found accepted
+INT64_MAX = 9223372036854775807   # 9.2e18, an overflowed integer once accepted
 
 
 def _error(write, text, name="bad.toml") -> CaseError:

@@ -1,4 +1,4 @@
-"""Issue 16, fuzzing as a test: mutated paper cases either load as a valid case or raise CaseError, nothing else.
+"""Fuzzing as a test: mutated paper cases either load as a valid case or raise CaseError, nothing else.
 
 Hypothesis mutates the paper case files (values of every type, extreme and non-finite numbers, missing and
 unknown keys, sweeps), writes each mutant as a TOML file outside the package (its `extends` turned into

@@ -1,4 +1,4 @@
-"""Issue 16: every probe of "What was seen" through the CLI: one-line errors, honest statuses and exit codes,
+"""Bad input through the CLI: one-line errors, honest statuses and exit codes,
 protected outputs, Ctrl-C. The solvers are the fakes of tests/compare/fakes (known answers, milliseconds)."""
 
 import os

@@ -1,4 +1,4 @@
-"""Issue 16, fuzzing as a test: a solver given a valid case returns a result with a status row for every airspeed
+"""Fuzzing as a test: a solver given a valid case returns a result with a status row for every airspeed
 (or refuses the case with UnsupportedFeature, a skip), never an uncaught exception.
 
 Hypothesis draws valid values for the physical fields of the cheapest set-up (Fig. 3: rigid blades, single load

@@ -100,7 +100,7 @@ def test_the_linear_model_as_a_c81_table_reproduces_linear_aerodynamics():
     tabled = solver_modal.analyze(variant(table_case, speeds_kt=speeds))
     assert list(tabled.trim["mach_clamped_panels"]) == [0.0, 0.0]
     # the table holds cl = 5.7 alpha exactly (the whitespace layout keeps every digit) and is flat in Mach, so
-    # only round-off separates the two paths; the bound is 1e-6 relative
+    # only round-off separates the two paths; the required bound is 1e-6 relative
     np.testing.assert_allclose(tabled.trim["commanded_collective_deg"], linear.trim["commanded_collective_deg"],
                                rtol=1e-9)
     lam = roots(linear)

@@ -84,7 +84,7 @@ def test_fig07_damping_peak_sits_at_the_regressive_lag_crossing():
     beam_damping = np.array([branches[v][0]["damping_ratio"] for v in speeds])
     closest, peak = speeds[np.argmin(gap)], speeds[np.argmax(beam_damping)]
     # paper: the wing-beam damping peaks where the regressive lag and wing-beam frequencies cross (50 kt);
-    # the issue asks for the peak within 10 kt of this solver's own crossing (both on the 10-kt grid here)
+    # required: the peak within 10 kt of this solver's own crossing (both on the 10-kt grid here)
     assert abs(peak - closest) <= 10.0, (peak, closest)
     assert 30.0 < closest < 80.0, closest
 
@@ -126,7 +126,7 @@ def test_fig07_nine_elements_reproduce_eleven():
 
 @pytest.mark.parametrize("modes", [dict(flap_modes=4, lag_modes=3), dict(flap_modes=5, lag_modes=3, torsion_modes=2)])
 def test_fig07_more_modes_move_the_flutter_speed_by_under_half_a_knot(modes):
-    # the issue's convergence criterion: 6 modes against 8 and 10 within 0.5 kt (measured 0.12 and 0.41 kt)
+    # the convergence criterion: 6 modes against 8 and 10 within 0.5 kt (measured 0.12 and 0.41 kt)
     assert beam_flutter(near_flutter(**modes)) == pytest.approx(beam_flutter(near_flutter()), abs=0.5)
 
 

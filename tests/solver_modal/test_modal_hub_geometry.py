@@ -67,7 +67,7 @@ def test_undersling_gimbal_frequencies_follow_the_symmetric_top(undersling_in):
 
 
 def test_undersling_changes_the_nutation_frequency_evenly_and_by_about_one_percent_at_4_percent_radius():
-    """The issue's figure: about -0.95 % in the nutation frequency at -4 % R with the case's 25 in-lb/rad gimbal
+    """The expected figure: about -0.95 % in the nutation frequency at -4 % R with the case's 25 in-lb/rad gimbal
     spring (measured -0.951 %, closed form and solver alike); even in u because only u^2 enters the inertia."""
     base = solver_gimbal_frequencies_hz(bare_rotor(0.0))
     under, over = (solver_gimbal_frequencies_hz(bare_rotor(u)) for u in (-1.92, 1.92))

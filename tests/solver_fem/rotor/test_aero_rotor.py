@@ -46,7 +46,7 @@ def test_a_table_encoding_the_linear_model_reproduces_fig7(tmp_path_factory):
     table = table_fig7(str(tmp_path_factory.mktemp("c81")))
     assert (table.trim["status"] == "converged").all()
     assert (table.trim["mach_clamped_panels"] == 0).all()       # tip Mach ~0.4 inside the 0-0.9 table
-    # 1e-6 relative (the bound): the table's interpolant is the linear model to rounding (breakpoints
+    # 1e-6 relative (the required bound): the table's interpolant is the linear model to rounding (breakpoints
     # every 5 deg of a straight line). Measured: trims within 2e-13; roots within 6e-8 below 100 Hz and 5.6e-7
     # up to the 1-kHz limit (the averaged mass and stiffness matrices agree to 5e-13, the damping to 1.6e-8:
     # its largest entries are the rotor structural damping's, from in-vacuo modes recomputed at each trim,

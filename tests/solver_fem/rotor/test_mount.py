@@ -125,7 +125,7 @@ def test_undersling_gimbal_frequencies_follow_the_symmetric_top(undersling_in):
 
 
 def test_undersling_lowers_the_nutation_frequency_evenly_by_about_one_percent_at_4_percent_radius():
-    """The issue's figure with the case's own 25 in-lb/rad gimbal spring: the nutation root drops by 0.951 %
+    """The expected figure with the case's own 25 in-lb/rad gimbal spring: the nutation root drops by 0.951 %
     (closed form: 24.7363 -> 24.5011 Hz) at u = -4 % R, the same for +4 % R (only u^2 enters A)."""
     base, under, over = (solver_gimbal_frequencies_hz(bare_rotor(u, 25.0)) for u in (0.0, -1.92, 1.92))
     # mirror images of each other about the pivot plane: equal to the linearization noise (~1e-9)
