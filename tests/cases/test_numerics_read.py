@@ -49,16 +49,21 @@ WHERE = {
     ("fem", "elements_yoke"): ("elastic", 3, {}),
     ("fem", "elements_cuff"): ("elastic", 2, {}),
     ("fem", "elements_blade"): ("elastic", 4, {}),
-    ("fem", "trim_steps_per_rev"): ("rigid", 48, {}),
-    ("fem", "stability_azimuths"): ("rigid", 6, {}),
+    # in axial flow the predictor is the periodic state and the constant-coefficient average is exact, so the
+    # march's and the averaging's settings move the result by rounding only: they are seen in the march from a
+    # kicked start (two revolutions) and in the stations the stability analysis averages
+    ("fem", "trim_steps_per_rev"): ("rigid", 48, {"max_trim_revolutions": 2}, "kicked_march"),
+    ("fem", "rho_infinity"): ("rigid", 0.4, {"max_trim_revolutions": 2}, "kicked_march"),
+    ("fem", "stability_azimuths"): ("rigid", 6, {}, "stations"),
     ("fem", "floquet"): ("rigid", True, {"trim_steps_per_rev": 24}),
     # the axial-flow predictor is periodic to 1e-13 at once: tolerances tighter than that march on (2 revs at most)
     ("fem", "periodicity_tolerance"): ("rigid", 1e-15, {"max_trim_revolutions": 2}),
     ("fem", "torque_tolerance_in_lb"): ("rigid", 1e-15, {"max_trim_revolutions": 2}),
     ("fem", "max_trim_revolutions"): ("rigid", 1, {"max_trim_revolutions": 2, "periodicity_tolerance": 1e-15}),
 }
-"""Where a field matters (a mode count on an elastic blade, C(k)'s states with unsteady aerodynamics) and the
-value that shows it; other fields take generic_other_value on every probe."""
+"""Where a field matters (a mode count on an elastic blade, C(k)'s states with unsteady aerodynamics), the value
+that shows it and, optionally, the solver's intermediate result that shows it (OBSERVABLES; else the result's
+tables); other fields take generic_other_value on every probe."""
 
 STAMPS = ["model_hash", "solver_hash", "whirlpair_version"]   # the settings' own fingerprint, not a result
 
@@ -97,9 +102,41 @@ def with_numerics(subcase, solver: str, **settings):
         subcase.numerics, **{solver: dataclasses.replace(numerics, **settings)}))
 
 
-def run(solver: str, probe_name: str, settings: tuple = ()):
-    """(eigen, trim) of one solver on one probe, without the stamp columns."""
-    result = SOLVERS[solver][0].analyze(with_numerics(probe(probe_name), solver, **dict(settings)))
+def kicked_march(subcase) -> tuple:
+    """solver_fem's trim march started 0.01 rad of collective off the trim: (status, revolutions, steps recorded,
+    collective, periodicity residual) after at most numerics.fem.max_trim_revolutions."""
+    from solver_fem.fe_rotor import build_fe_rotor
+    from solver_fem.trim import zero_torque_trim
+
+    rotor = build_fe_rotor(subcase, airframe="held")
+    speed = subcase.model.operating.speeds_kt[0]
+    trim = zero_torque_trim(rotor, subcase, speed)
+    kicked = zero_torque_trim(rotor, subcase, speed, start=(trim.states[0], trim.collective_rad + 0.01))
+    return kicked.status, kicked.revolutions, len(kicked.states), kicked.collective_rad, kicked.periodicity_residual
+
+
+def stations(subcase) -> tuple:
+    """The number of azimuth stations solver_fem's stability analysis averages."""
+    from cases.results import coordinate_names
+    from solver_fem.fe_rotor import build_fe_rotor
+    from solver_fem.stability import analyze_stability
+    from solver_fem.trim import zero_torque_trim
+
+    held, free = build_fe_rotor(subcase, airframe="held"), build_fe_rotor(subcase)
+    speed = subcase.model.operating.speeds_kt[0]
+    trim = zero_torque_trim(held, subcase, speed)
+    return (len(analyze_stability(held, free, subcase, trim, coordinate_names(subcase), speed).station_matrices),)
+
+
+OBSERVABLES = {"kicked_march": kicked_march, "stations": stations}
+
+
+def run(solver: str, probe_name: str, settings: tuple = (), observable: str | None = None):
+    """(eigen, trim) of one solver on one probe, without the stamp columns; or the observable's values."""
+    subcase = with_numerics(probe(probe_name), solver, **dict(settings))
+    if observable is not None:
+        return OBSERVABLES[observable](subcase)
+    result = SOLVERS[solver][0].analyze(subcase)
     return tuple(t.drop(columns=STAMPS, errors="ignore") for t in (result.eigen, result.trim))
 
 
@@ -113,7 +150,14 @@ in vacuum) are any basis of their plane and need not repeat to the bit from run 
 
 def difference(before, after) -> float:
     """The largest difference of two runs' numbers, each relative to its column's largest magnitude: the roots
-    and every number of the trim table; inf if the tables' layout, row counts or any text differ."""
+    and every number of the trim table (or of an observable); inf if the tables' layout, row counts or any text
+    differ."""
+    if not isinstance(before[0], pd.DataFrame):                   # an observable: a tuple of values
+        if [type(v) for v in before] != [type(v) for v in after] or any(
+                a != b for a, b in zip(before, after) if not isinstance(a, float)):
+            return math.inf
+        return max((abs(a - b) / max(abs(a), 1e-300) for a, b in zip(before, after) if isinstance(a, float)),
+                   default=0.0)
     (eigen_a, trim_a), (eigen_b, trim_b) = before, after
     if (len(eigen_a) != len(eigen_b) or list(eigen_a.columns) != list(eigen_b.columns)
             or list(trim_a.columns) != list(trim_b.columns) or len(trim_a) != len(trim_b)):
@@ -133,10 +177,10 @@ def difference(before, after) -> float:
 
 
 @functools.cache
-def noise(solver: str, probe_name: str, settings: tuple = ()) -> float:
+def noise(solver: str, probe_name: str, settings: tuple = (), observable: str | None = None) -> float:
     """How far two runs with the same settings differ (0 when the solver repeats itself to the bit: a change
     above it is the setting's, not the solver's rounding noise)."""
-    return difference(tables(solver, probe_name, settings), run(solver, probe_name, settings))
+    return difference(tables(solver, probe_name, settings, observable), run(solver, probe_name, settings, observable))
 
 
 def changed(before, after, floor: float = 0.0) -> bool:
@@ -150,22 +194,23 @@ CASES = [(solver, f.name) for solver, (_, cls) in SOLVERS.items() for f in datac
 def test_each_numerics_field_is_read_or_refused(solver, name):
     field = {f.name: f for f in dataclasses.fields(SOLVERS[solver][1])}[name]
     if (solver, name) in WHERE:
-        probe_name, other, held = WHERE[solver, name]
-        tries = [(probe_name, other, held)]
+        probe_name, other, held, *observable = WHERE[solver, name]
+        tries = [(probe_name, other, held, observable[0] if observable else None)]
     else:
         other = generic_other_value(field)
-        tries = [(p, other, {}) for p in PROBES if not (solver == "fem" and p == "two_blades")]
+        tries = [(p, other, {}, None) for p in PROBES if not (solver == "fem" and p == "two_blades")]
     assert other != field.default
     key = f"numerics.{solver}.{name}"
-    for probe_name, value, held in tries:
+    for probe_name, value, held, observable in tries:
         base = tuple(sorted(held.items()))
-        before = tables(solver, probe_name, base)
+        before = tables(solver, probe_name, base, observable)
         try:
-            after = tables(solver, probe_name, tuple(sorted({**held, name: value}.items())))
+            after = tables(solver, probe_name, tuple(sorted({**held, name: value}.items())), observable)
         except (UnsupportedFeature, CaseError) as exc:
             assert key in str(exc), f"{key} = {value!r} refused without naming the key: {exc}"
             return
-        if changed(before, after, noise(solver, probe_name, base) if difference(before, after) < math.inf else 0.0):
+        floor = noise(solver, probe_name, base, observable) if difference(before, after) < math.inf else 0.0
+        if changed(before, after, floor):
             return
     pytest.fail(f"{key} = {value!r} changed nothing on the probe(s) {[t[0] for t in tries]}: read it in the "
                 f"solver, refuse a non-default value naming the key, or give this test a probe where it matters")
