@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 import scipy.linalg as la
+import scipy.sparse as sp
 
 import solver_fem.fe as fe
 from solver_fem.fe_rotor import FeRotor
@@ -45,9 +46,10 @@ def rotor_damping(rotor: FeRotor, state: fe.State, zeta: float):
         g = ev.constraint_jacobian[:, free].toarray()
         vac.multipliers = vac.multipliers + np.linalg.lstsq(g.T, -ev.residual[free], rcond=None)[0]
         ev = fe.evaluate(m, vac, kinds=("stiffness", "mass"))
-        basis = rotor.independent_basis(vac, ev.constraint_jacobian, gimbal_in_hub_axes=True)
-        mass = basis.T @ ev.mass.toarray() @ basis
-        stiff = basis.T @ ev.stiffness.toarray() @ basis
+        # T is sparse (a few nonzeros per column): sparse products instead of dense ones of the DOF count
+        basis = sp.csc_matrix(rotor.independent_basis(vac, ev.constraint_jacobian, gimbal_in_hub_axes=True))
+        mass = (basis.T @ (ev.mass @ basis)).toarray()
+        stiff = (basis.T @ (ev.stiffness @ basis)).toarray()
     finally:
         f.enabled = enabled
         if saved is not None:
@@ -57,7 +59,7 @@ def rotor_damping(rotor: FeRotor, state: fe.State, zeta: float):
     values, shapes = la.eigh(stiff, mass)
     omega = np.sqrt(np.clip(values, 0.0, None))
     mp = mass @ shapes
-    result = (mp @ np.diag(2.0 * zeta * omega) @ mp.T, omega)
+    result = ((mp * (2.0 * zeta * omega)) @ mp.T, omega)
     rotor._damping_cache = (key, result)
     return result
 
