@@ -93,7 +93,7 @@ class StrainEnergy:
         n_dirs = 6 * n_nodes
         stiffness = self.stiffness[element_index]
         s, b = self._strain_and_jacobian(positions, rotations, element_index, time_s)
-        material = np.einsum("bsi,bst,btj->bij", b, stiffness, b)
+        material = np.swapaxes(b, 1, 2) @ (stiffness @ b)     # B^T C B (a three-operand einsum is ~50x slower)
         stress = np.einsum("bst,bt->bs", stiffness, s)
 
         steps = _steps(positions, n_dirs)
