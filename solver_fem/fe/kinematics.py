@@ -58,8 +58,13 @@ class ElementKinematics:
 
 
 def _apply(matrix, vector):
-    if np.iscomplexobj(matrix) or np.iscomplexobj(vector):
-        return (matrix @ vector[..., None])[..., 0]       # complex steps: matmul is ~4x faster than einsum here
+    # A complex step through einsum takes its slow mixed-type path (~5x), and complex matmul's small kernels
+    # round differently with the arrays' alignment (results would vary from run to run in the last digit):
+    # real and imaginary parts as real einsums, the same values
+    if np.iscomplexobj(vector) and not np.iscomplexobj(matrix):
+        return _apply(matrix, vector.real) + 1j * _apply(matrix, vector.imag)
+    if np.iscomplexobj(matrix) and not np.iscomplexobj(vector):
+        return _apply(matrix.real, vector) + 1j * _apply(matrix.imag, vector)
     return np.einsum("...ij,...j->...i", matrix, vector)
 
 
@@ -194,7 +199,10 @@ class FrameBlock:
         n_nodes = self.positions.shape[1]
         n_node_dofs = DOFS_PER_NODE * n_nodes
         node_forces = inertial_forces[:, :n_node_dofs].reshape(-1, n_nodes, 2, 3)
-        in_frame = node_forces @ self.frame_orientations[element_index]        # rows (Lam^T F)^T = F^T Lam
+        lam = self.frame_orientations[element_index]
+        # rows (Lam^T F)^T = F^T Lam: a real matmul (a complex one rounds with the arrays' alignment)
+        in_frame = node_forces @ lam if not np.iscomplexobj(node_forces) else \
+            (node_forces.real @ lam) + 1j * (node_forces.imag @ lam)
         return np.concatenate(
             [in_frame.reshape(-1, n_node_dofs), inertial_forces[:, n_node_dofs:]], axis=1
         )
