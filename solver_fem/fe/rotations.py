@@ -39,6 +39,16 @@ def skew(vector):
     return out
 
 
+def _where_small(small, series, closed):
+    """numpy.where(small, series(), closed()), evaluating only a branch some element takes: each is a dozen
+    ufunc calls on small arrays, whose call overhead, not arithmetic, is their cost (same values either way)."""
+    if small.all():
+        return series()
+    if not small.any():
+        return closed()
+    return np.where(small, series(), closed())
+
+
 def _even_factors(theta_squared):
     """sin(t)/t, (1-cos t)/t^2, (t - sin t)/t^3 as functions of t^2."""
     small = np.abs(theta_squared) < _SERIES_BELOW_THETA_SQUARED
@@ -46,12 +56,12 @@ def _even_factors(theta_squared):
     # sqrt of a complex number picks one branch; all three factors are even in
     # theta, so the branch does not matter.
     theta = np.sqrt(safe)
+    sin = np.sin(theta)
     t2 = theta_squared
-    sinc = np.where(small, 1.0 - t2 / 6.0 + t2 * t2 / 120.0, np.sin(theta) / theta)
-    cosc = np.where(small, 0.5 - t2 / 24.0 + t2 * t2 / 720.0, (1.0 - np.cos(theta)) / safe)
-    sinc3 = np.where(
-        small, 1.0 / 6.0 - t2 / 120.0 + t2 * t2 / 5040.0, (theta - np.sin(theta)) / (safe * theta)
-    )
+    sinc = _where_small(small, lambda: 1.0 - t2 / 6.0 + t2 * t2 / 120.0, lambda: sin / theta)
+    cosc = _where_small(small, lambda: 0.5 - t2 / 24.0 + t2 * t2 / 720.0, lambda: (1.0 - np.cos(theta)) / safe)
+    sinc3 = _where_small(small, lambda: 1.0 / 6.0 - t2 / 120.0 + t2 * t2 / 5040.0,
+                         lambda: (theta - sin) / (safe * theta))
     return sinc, cosc, sinc3
 
 
@@ -85,10 +95,10 @@ def log_map(rotation):
     safe = np.where(small, 1.0, ratio_squared)
     root = np.sqrt(safe)
     # 2 atan(s/w) / s, even in s.
-    factor = np.where(
+    factor = _where_small(
         small,
-        (2.0 / w) * (1.0 - ratio_squared / 3.0 + ratio_squared * ratio_squared / 5.0),
-        2.0 * np.arctan(root) / (root * w),
+        lambda: (2.0 / w) * (1.0 - ratio_squared / 3.0 + ratio_squared * ratio_squared / 5.0),
+        lambda: 2.0 * np.arctan(root) / (root * w),
     )
     return factor[..., None] * v
 
@@ -132,12 +142,12 @@ def jacobian_derivative_factors(theta_squared):
     safe = np.where(small, 1.0, t)
     theta = np.sqrt(safe)
     sin, cos = np.sin(theta), np.cos(theta)
-    dc1 = np.where(small, -1.0 / 24.0 + t / 360.0 - t * t / 13440.0 + t**3 / 907200.0,
-                   (theta * sin - 2.0 * (1.0 - cos)) / (2.0 * safe * safe))
-    dc2 = np.where(small, -1.0 / 120.0 + t / 2520.0 - t * t / 120960.0 + t**3 / 9979200.0,
-                   ((1.0 - cos) * theta - 3.0 * (theta - sin)) / (2.0 * safe * safe * theta))
-    c3 = np.where(small, 1.0 / 12.0 + t / 720.0 + t * t / 30240.0 + t**3 / 1209600.0,
-                  1.0 / safe - (1.0 + cos) / (2.0 * theta * sin))
+    dc1 = _where_small(small, lambda: -1.0 / 24.0 + t / 360.0 - t * t / 13440.0 + t**3 / 907200.0,
+                       lambda: (theta * sin - 2.0 * (1.0 - cos)) / (2.0 * safe * safe))
+    dc2 = _where_small(small, lambda: -1.0 / 120.0 + t / 2520.0 - t * t / 120960.0 + t**3 / 9979200.0,
+                       lambda: ((1.0 - cos) * theta - 3.0 * (theta - sin)) / (2.0 * safe * safe * theta))
+    c3 = _where_small(small, lambda: 1.0 / 12.0 + t / 720.0 + t * t / 30240.0 + t**3 / 1209600.0,
+                      lambda: 1.0 / safe - (1.0 + cos) / (2.0 * theta * sin))
     return dc1, dc2, c3
 
 
@@ -147,8 +157,8 @@ def inverse_left_jacobian_factor(theta_squared):
     small = np.abs(t) < _DERIVATIVE_SERIES_BELOW_THETA_SQUARED
     safe = np.where(small, 1.0, t)
     theta = np.sqrt(safe)
-    return np.where(small, 1.0 / 12.0 + t / 720.0 + t * t / 30240.0 + t**3 / 1209600.0,
-                    1.0 / safe - (1.0 + np.cos(theta)) / (2.0 * theta * np.sin(theta)))
+    return _where_small(small, lambda: 1.0 / 12.0 + t / 720.0 + t * t / 30240.0 + t**3 / 1209600.0,
+                        lambda: 1.0 / safe - (1.0 + np.cos(theta)) / (2.0 * theta * np.sin(theta)))
 
 
 def rotation_about_axis(axis, angle_rad):
