@@ -18,7 +18,7 @@ the hub center (rotor_layout). The builders:
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from typing import Callable
 
 import numpy as np
@@ -112,22 +112,43 @@ class FeRotor:
         return state
 
     # ----- loads -----------------------------------------------------------------------------------------------
-    def _loads_about_shaft(self, state: fe.State, kinematics, rows):
+    def _loads_about_shaft(self, kinematics, rows, axis, hub):
+        """Thrust and torque of each row's panels; axis, hub: the shaft axis and center of each row (b, 3)."""
         points, forces, moments = self.aero.panel_forces(kinematics, rows)
         if not self.aero.flight.enabled:
             forces, moments = np.zeros_like(forces), np.zeros_like(moments)
-        axis = state.rotations[self.nodes.shaft][:, 0]
-        hub = state.positions[self.nodes.shaft]
-        thrust = -np.einsum("bpi,i->b", forces, axis)
-        torque = self.rotation * np.einsum("bpi,i->b", cross(points - hub, forces) + moments, axis)
+        thrust = -np.einsum("bpi,bi->b", forces, axis)
+        torque = self.rotation * np.einsum("bpi,bi->b", cross(points - hub[:, None], forces) + moments, axis)
         return thrust, torque
+
+    def _shaft(self, state: fe.State, n_rows: int):
+        """(axis, center) of the shaft at a state, repeated for n_rows rows."""
+        shaft = self.nodes.shaft
+        return (np.broadcast_to(state.rotations[shaft][:, 0], (n_rows, 3)),
+                np.broadcast_to(state.positions[shaft], (n_rows, 3)))
 
     def rotor_loads(self, state: fe.State):
         """(thrust along -shaft X, torque about the shaft in the rotation direction), both of the air loads."""
         block = FrameBlock.gather(self.model, state, self.aero)
         rows = np.arange(self.aero.node_ids.shape[0])
-        thrust, torque = self._loads_about_shaft(state, block.to_inertial(rows), rows)
+        thrust, torque = self._loads_about_shaft(block.to_inertial(rows), rows, *self._shaft(state, rows.size))
         return float(thrust.sum()), float(torque.sum())
+
+    def rotor_loads_at(self, states) -> tuple[np.ndarray, np.ndarray]:
+        """rotor_loads at each of several states at the same flight condition, in one evaluation of the lifting
+        line over all their rows (a march's steps: one call on 51 rows costs what one on 72 x 51 does)."""
+        blocks = [FrameBlock.gather(self.model, state, self.aero) for state in states]
+        # the states' times differ: each row carries its own frame orientations, and the air loads use no
+        # explicit time (nan would show it if they did)
+        stacked = {f.name: np.concatenate([getattr(b, f.name) for b in blocks])
+                  for f in fields(FrameBlock) if f.name != "time_s"}
+        block = FrameBlock(**stacked, time_s=float("nan"))
+        n_rows = self.aero.node_ids.shape[0]
+        rows = np.tile(np.arange(n_rows), len(states))
+        shafts = [self._shaft(state, n_rows) for state in states]
+        axis, hub = (np.concatenate([shaft[i] for shaft in shafts]) for i in range(2))
+        thrust, torque = self._loads_about_shaft(block.to_inertial(np.arange(rows.size)), rows, axis, hub)
+        return thrust.reshape(len(states), n_rows).sum(axis=1), torque.reshape(len(states), n_rows).sum(axis=1)
 
     def rotor_load_gradients(self, state: fe.State):
         """d(thrust)/dp and d(torque)/dp over all DOFs (n_dofs,), by complex step over every aero row's DOFs
@@ -137,7 +158,7 @@ class FeRotor:
         n_rows, n_e = dofs.shape
         rows = np.repeat(np.arange(n_rows), n_e)
         kin = block.to_inertial(rows, dq=np.tile(1j * COMPLEX_STEP * np.eye(n_e), (n_rows, 1)))
-        thrust, torque = self._loads_about_shaft(state, kin, rows)
+        thrust, torque = self._loads_about_shaft(kin, rows, *self._shaft(state, rows.size))
         out = []
         for load in (thrust, torque):
             gradient = np.zeros(self.model.n_dofs)

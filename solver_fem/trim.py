@@ -341,9 +341,10 @@ def zero_torque_trim(rotor: FeRotor, subcase: SubCase, speed_kt: float, start=No
 
         def observe(current, counter=[0]):
             counter[0] += 1
-            thr, tq = rotor.rotor_loads(current)
-            torques.append(tq)
-            thrusts.append(thr)
+            if ramping:     # the controls change every step: the loads at this one's
+                thr, tq = rotor.rotor_loads(current)
+                torques.append(tq)
+                thrusts.append(thr)
             applied.append(rotor.collective_rad)
             record.append(current)
             th, v = controls_at(counter[0] + 1)
@@ -358,6 +359,8 @@ def zero_torque_trim(rotor: FeRotor, subcase: SubCase, speed_kt: float, start=No
         except (fe.ConvergenceError, np.linalg.LinAlgError, ValueError) as exc:
             return TrimResult(f"failed: march ({exc})", speed_kt, theta_new, inflow_new, revolution, periodicity,
                               torque, thrust, float("nan"), predictor_theta)
+        if not ramping:     # constant controls: every step's loads in one evaluation
+            thrusts, torques = rotor.rotor_loads_at(record[1:])
         record.pop()
         if not np.all(np.isfinite(state.positions)):
             return TrimResult("failed: march diverged", speed_kt, theta_new, inflow_new, revolution, periodicity,
