@@ -216,7 +216,7 @@ def evaluate(model, state, tangents=True, kinds=TANGENT_KINDS, groups=None):
     for group in model.groups if groups is None else groups:
         block = FrameBlock.gather(model, state, group, frame_data)
         dofs = block.element_dofs(model, group)
-        steps = _element_steps(model, group) if tangents else None
+        steps = model.group_cache(group, "steps", lambda: _element_steps(model, group)) if tangents else None
         _add_force_terms(scatter, group, block, dofs, steps, tangents, kinds)
         if id(group) in rows_of:
             first, count = rows_of[id(group)]

@@ -91,19 +91,17 @@ class FrameBlock:
     @staticmethod
     def frame_data(model, time_s):
         """(orientations, angular velocities, origins) of all the model's frames at time_s, stacked."""
-        omegas = np.stack([np.asarray(f.angular_velocity_rad_per_s, float) for f in model.frames])
+        omegas, orientations, origins = model.frame_constants()
         # Frame.orientation for every frame in one call
-        return (exp_map(time_s * omegas) @ np.stack([f.orientation_at_t0 for f in model.frames]), omegas,
-                np.stack([np.asarray(f.origin, float) for f in model.frames]))
+        return exp_map(time_s * omegas) @ orientations, omegas, origins
 
     @classmethod
     def gather(cls, model, state, group, frame_data=None):
         """The group's node states; frame_data (from FrameBlock.frame_data at the state's time) saves
         recomputing the frames when many groups are gathered at once."""
         nodes = group.node_ids
-        node_dofs = model.node_dofs(nodes)
-        scalar_dofs = model.scalar_dofs(group.scalar_ids)
-        frames = model.node_frames[nodes]
+        node_dofs, scalar_dofs, frames = model.group_cache(group, "state indices", lambda: (
+            model.node_dofs(nodes), model.scalar_dofs(group.scalar_ids), model.node_frames[nodes]))
         orientations, omegas, origins = cls.frame_data(model, state.time_s) if frame_data is None else frame_data
         return cls(
             positions=state.positions[nodes],
@@ -121,8 +119,11 @@ class FrameBlock:
 
     def element_dofs(self, model, group):
         """Global DOF index of every element DOF, (n_elements, element_dof_count)."""
-        node_dofs = model.node_dofs(group.node_ids).reshape(group.node_ids.shape[0], -1)
-        return np.concatenate([node_dofs, model.scalar_dofs(group.scalar_ids)], axis=1)
+        def build():
+            node_dofs = model.node_dofs(group.node_ids).reshape(group.node_ids.shape[0], -1)
+            return np.concatenate([node_dofs, model.scalar_dofs(group.scalar_ids)], axis=1)
+
+        return model.group_cache(group, "element dofs", build)
 
     def to_inertial(self, element_index, dq=None, dv=None, da=None, with_rates=True):
         """ElementKinematics of elements element_index after perturbing their DOFs.

@@ -191,6 +191,28 @@ class Model:
         """Reference node triads (n_nodes, 3, 3), frame-relative (read-only)."""
         return self._array("rotations", lambda: np.asarray(self._rotations, float).reshape(-1, 3, 3))
 
+    def group_cache(self, group, name, build):
+        """build() (an array or a tuple of arrays, read-only), kept per group until nodes are added: the index
+        arrays and difference steps every evaluation asks of every group."""
+        key = (name, id(group))
+        entry = self._arrays.get(key)
+        if entry is None or entry[0] is not group:
+            value = build()
+            for array in value if isinstance(value, tuple) else (value,):
+                array.flags.writeable = False
+            entry = self._arrays[key] = (group, value)
+        return entry[1]
+
+    def frame_constants(self):
+        """(angular velocities, orientations at t = 0, origins) of all frames, stacked (read-only)."""
+        key = ("frames", len(self.frames))
+        if key not in self._arrays:
+            self._arrays[key] = tuple(np.stack([np.asarray(getattr(f, name), float) for f in self.frames])
+                                      for name in ("angular_velocity_rad_per_s", "orientation_at_t0", "origin"))
+            for array in self._arrays[key]:
+                array.flags.writeable = False
+        return self._arrays[key]
+
     def node_dofs(self, node_ids):
         """Global DOF indices (n, 6) of nodes."""
         return DOFS_PER_NODE * np.asarray(node_ids)[..., None] + np.arange(DOFS_PER_NODE)
