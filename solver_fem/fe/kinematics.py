@@ -201,7 +201,7 @@ class FrameBlock:
         n_node_dofs = DOFS_PER_NODE * n_nodes
         node_forces = inertial_forces[:, :n_node_dofs].reshape(-1, n_nodes, 2, 3)
         lam = self.frame_orientations[element_index]
-        # rows (Lam^T F)^T = F^T Lam: a real matmul (a complex one rounds with the arrays' alignment)
+        # rows (Lam^T F)^T = F^T Lam, as real matmuls (complex ones may round with alignment, see _apply)
         in_frame = node_forces @ lam if not np.iscomplexobj(node_forces) else \
             (node_forces.real @ lam) + 1j * (node_forces.imag @ lam)
         return np.concatenate(
