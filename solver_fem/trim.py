@@ -291,9 +291,10 @@ class _RevolutionObserver:
 
     def __call__(self, current):
         self.calls += 1
-        thr, tq = self.rotor.rotor_loads(current)
-        self.torques.append(tq)
-        self.thrusts.append(thr)
+        if self.ramping:     # the controls change every step: the loads at this one's (else one call afterwards)
+            thr, tq = self.rotor.rotor_loads(current)
+            self.torques.append(tq)
+            self.thrusts.append(thr)
         self.applied.append(self.rotor.collective_rad)
         self.record.append(current)
         th, v = self.controls_at(self.calls + 1)
@@ -377,6 +378,8 @@ def zero_torque_trim(rotor: FeRotor, subcase: SubCase, speed_kt: float, start=No
         except (fe.ConvergenceError, np.linalg.LinAlgError, ValueError) as exc:
             return TrimResult(f"failed: march ({exc})", speed_kt, theta_new, inflow_new, revolution, periodicity,
                               torque, thrust, float("nan"), predictor_theta)
+        if not ramping:     # constant controls: every step's loads in one evaluation
+            thrusts, torques = rotor.rotor_loads_at(record[1:])
         record.pop()
         if not np.all(np.isfinite(state.positions)):
             return TrimResult("failed: march diverged", speed_kt, theta_new, inflow_new, revolution, periodicity,

@@ -14,6 +14,7 @@ geometric stiffness of the constraint forces. Nothing is penalized.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import partial
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -226,7 +227,7 @@ def evaluate(model: Model, state: State, tangents: bool = True, kinds: Sequence[
     for group in model.groups if groups is None else groups:
         block = FrameBlock.gather(model, state, group, frame_data)
         dofs = block.element_dofs(model, group)
-        steps = _element_steps(model, group) if tangents else None
+        steps = model.group_cache(group, "steps", partial(_element_steps, model, group)) if tangents else None
         _add_force_terms(scatter, group, block, dofs, steps, tangents, kinds)
         if id(group) in rows_of:
             first, count = rows_of[id(group)]
