@@ -19,14 +19,14 @@ import importlib
 import inspect
 import multiprocessing
 import os
-import sys
 import signal
+import sys
 import time
 import traceback
 import warnings
+from collections.abc import Iterable, Mapping, Sequence
 from concurrent.futures import FIRST_COMPLETED, Executor, Future, ProcessPoolExecutor, wait
 from dataclasses import dataclass
-from typing import Iterable, Mapping, Sequence
 
 from threadpoolctl import threadpool_limits
 from tqdm import tqdm
@@ -278,9 +278,9 @@ def run(tasks: Sequence[Task], executor: Executor | None = None, workers: int | 
 
     Tasks with the same cache key run once. ``progress=None`` shows the bar on a terminal when more than one
     task has to run (it counts airspeeds, and advances while a task runs when the solver reports them and the
-    tasks run inline or in a local process pool), and otherwise (a log file, CI, a pipe: where a bar's carriage returns would be one
-    unreadable line) prints one line per finished task to stderr (``progress_line``); ``True`` forces the
-    bar, ``False`` silences both. Ctrl-C raises ``Interrupted`` once pending work is cancelled and running
+    tasks run inline or in a local process pool), and otherwise (a log file, CI, a pipe: where a bar's carriage
+    returns would be one unreadable line) prints one line per finished task to stderr (``progress_line``);
+    ``True`` forces the bar, ``False`` silences both. Ctrl-C raises ``Interrupted`` once pending work is cancelled and running
     work abandoned; what finished before it is in the cache.
     """
     outcomes: list[Outcome | None] = [None] * len(tasks)

@@ -17,8 +17,15 @@ import time
 import numpy as np
 
 from cases import SubCase, UnsupportedFeature
-from cases.results import (ELASTIC_TRIM_COLUMNS, AirspeedProgress, Result, coordinate_names, make_result,
-                           reporting_airspeeds, root_rows)
+from cases.results import (
+    ELASTIC_TRIM_COLUMNS,
+    AirspeedProgress,
+    Result,
+    coordinate_names,
+    make_result,
+    reporting_airspeeds,
+    root_rows,
+)
 
 SOLVER = "fem"
 
@@ -69,6 +76,14 @@ def aero_state_summary(roots) -> dict:
                 aero_state_least_damping=float(damping.min()) if roots.size else float("nan"))
 
 
+def check_supported(case: SubCase) -> None:
+    """Raise cases.UnsupportedFeature, naming the features, if this solver refuses the case (what analyze
+    checks before it computes anything; cheap: no model is built)."""
+    from solver_fem.fe_rotor import check_supported as check_rotor
+
+    check_rotor(case)
+
+
 def analyze(case: SubCase, progress: AirspeedProgress | None = None) -> Result:
     """Trim and stability of one sub-case at all of its airspeeds; ``progress`` is called with each airspeed when
     it is done (cases.results.AirspeedProgress)."""
@@ -111,4 +126,4 @@ def analyze(case: SubCase, progress: AirspeedProgress | None = None) -> Result:
     return make_result(case, SOLVER, eigen_rows, trim_rows, names, time.perf_counter() - started)
 
 
-__all__ = ["analyze", "UnsupportedFeature"]
+__all__ = ["analyze", "check_supported", "UnsupportedFeature"]

@@ -30,9 +30,9 @@ import numpy as np
 
 from cases.constants import SLUG_PER_FT3_TO_LB_S2_PER_IN4, knots_to_in_per_s
 from cases.schema import Aerodynamics, Operating, Rotor
-from solver_fem.unsteady import WagnerRealization, realization
 from solver_fem.airfoil_tables import TableSections
 from solver_fem.fe.rotations import cross
+from solver_fem.unsteady import WagnerRealization, realization
 
 
 @dataclass
@@ -79,7 +79,7 @@ class LiftingLine:
 
     @classmethod
     def from_case(cls, rotor: Rotor, aero: Aerodynamics, operating: Operating | None = None,
-                  lag_states: int = 2) -> "LiftingLine":
+                  lag_states: int = 2) -> LiftingLine:
         edges = np.linspace(aero.root_cutout_r_over_R * rotor.radius_in, rotor.radius_in, aero.panel_count + 1)
         centers = 0.5 * (edges[1:] + edges[:-1])
         tables = TableSections.from_case(aero, rotor.radius_in, centers) if aero.section_model == "c81" else None

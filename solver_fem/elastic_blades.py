@@ -37,7 +37,7 @@ SHEAR_TO_AXIAL_STIFFNESS = 10.0
 compliance scales as 1/GA; measured on the Table 4 blade at 742 RPM, GA = 10 EA -> 100 EA raises the
 frequencies below 1 kHz by at most 3.3e-5 (lag 2), so GA = 10 EA sits within ~4e-5 of the shear-rigid limit
 (GA = EA, the fe default, is 3.7e-4 from it and fails). Stiffer still only loses precision: it widens the
-spread of the model's roots (tests/solver_fem_rotor/test_elastic_blades.py checks the 10x step)."""
+spread of the model's roots (tests/solver_fem/rotor/test_elastic_blades.py checks the 10x step)."""
 
 
 START_SHEAR_TO_AXIAL_STIFFNESS = 1.0
@@ -131,10 +131,10 @@ def add_elastic_blades(model: fe.Model, frame: int, hub: int, rotor: Rotor, nume
     for k in range(rotor.blade_count):
         yoke_r, cuff_r, blade_r = (node_stations(e) for e in (mesh.yoke_in, mesh.cuff_in, mesh.blade_in))
         untwisted = section_axes(spans[k], leads[k], s, 0.0)
-        yoke_nodes = model.add_nodes(center + yoke_r[1:, None] * spans[k], np.broadcast_to(untwisted, (yoke_r.size - 1, 3, 3)),
-                                     frame=frame)
-        cuff_nodes = model.add_nodes(center + cuff_r[:, None] * spans[k], np.broadcast_to(untwisted, (cuff_r.size, 3, 3)),
-                                     frame=frame)
+        yoke_nodes = model.add_nodes(center + yoke_r[1:, None] * spans[k],
+                                     np.broadcast_to(untwisted, (yoke_r.size - 1, 3, 3)), frame=frame)
+        cuff_nodes = model.add_nodes(center + cuff_r[:, None] * spans[k],
+                                     np.broadcast_to(untwisted, (cuff_r.size, 3, 3)), frame=frame)
         blade_triads = section_axes(spans[k], leads[k], s, twist_rad(blade_r))
         blade_nodes = model.add_nodes(center + blade_r[1:, None] * spans[k], blade_triads[1:], frame=frame)
         # the yoke root is the hub node, the blade root the cuff tip: their elements carry their own section

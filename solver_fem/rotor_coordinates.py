@@ -42,6 +42,20 @@ def blade_axes(kind: str, span, lead, rotation: int) -> np.ndarray:
     return np.stack([-rotation * span, rotation * lead, -rotation * axial])
 
 
+class CoordinateOrder:
+    """The order of a rotor model's coordinates: the airframe's (airframe_names), the gimbal's two tilts, then
+    blade k's dofs_per_blade for k = 0 .. blade_count - 1. Shared by FeRotor and the minimal-coordinate test
+    oracle (tests/solver_fem/rotor), which define those three attributes."""
+
+    @property
+    def n_airframe(self) -> int:
+        return len(self.airframe_names)
+
+    @property
+    def n_coordinates(self) -> int:
+        return self.n_airframe + 2 + self.blade_count * self.dofs_per_blade
+
+
 @dataclass(frozen=True)
 class BladeCoordinateLayout:
     """Per blade: the node, kind and axis index (into blade_axes) of each coordinate, in order."""
@@ -66,7 +80,7 @@ class BladeCoordinateLayout:
         return table[:, np.where(self.translation, 0, 1), self.axes]
 
     @classmethod
-    def of(cls, blades: tuple[BladeNodes, ...], load_path: str, feathering_locked: bool) -> "BladeCoordinateLayout":
+    def of(cls, blades: tuple[BladeNodes, ...], load_path: str, feathering_locked: bool) -> BladeCoordinateLayout:
         rows = [_blade_coordinates(b, load_path, feathering_locked) for b in blades]
         nodes = np.array([[node for node, _, _, _ in r] for r in rows], dtype=int).reshape(len(blades), -1)
         first = rows[0]
@@ -185,10 +199,11 @@ class ConstraintSystem:
             raise ValueError(f"{g.shape[0]} constraints + {s_lead.shape[0] + s_blades.shape[0]} coordinates != "
                              f"{self.free.size} free DOFs")
         self.n_constraints = g.shape[0]
-        self.matrix = sp.vstack([g, s_lead, s_blades], format="csc")
+        # stacked as CSR (scipy joins CSR blocks directly; a CSC result goes through COO, 4x slower), then CSC
+        self.matrix = sp.vstack([g, s_lead, s_blades], format="csr").tocsc()
         self._lu = spla.splu(self.matrix) if factorize else None
 
-    def at(self, state: fe.State, drive_rows, factorize: bool = True) -> "ConstraintSystem":
+    def at(self, state: fe.State, drive_rows, factorize: bool = True) -> ConstraintSystem:
         """The system at a state that differs from this one's only in time; drive_rows: the driven joints'
         rows of G there (sparse, over all DOFs)."""
         g, _, s_blades = self._parts

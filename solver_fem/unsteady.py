@@ -19,7 +19,7 @@ N = `numerics.fem.aero_lag_states`: 2 is R. T. Jones' approximation (NACA Report
 0.335), b = (0.0455, 0.3), the classical indicial form; 3 to 6 are least-squares fits of the exact Wagner
 function in the time domain (tools/wagner/fit.py: reduced times 0.01-2000, sum A_j = 1/2 imposed).
 Against the exact C(k) = H1(k) / (H1(k) + i H0(k)) (Hankel functions of the second kind) over k = 0-2, the
-largest |C_N - C| (tests/solver_fem_rotor/test_unsteady_section.py): N = 2 (Jones) 0.0145 (at k = 0.41;
+largest |C_N - C| (tests/solver_fem/rotor/test_unsteady_section.py): N = 2 (Jones) 0.0145 (at k = 0.41;
 magnitude 0.0129, phase 1.31 deg), 3: 0.0044 (0.36 deg), 4: 0.0016 (0.14 deg), 5: 0.0006 (0.05 deg), 6: 0.0003
 (0.02 deg).
 """

@@ -177,7 +177,8 @@ def _not_truncation_explained(subcase, outcomes, failing, differences, executor,
             if not abs(closer) <= TRUNCATION_SHRINK * abs(row["difference"]):
                 unexplained.append(index)
             continue
-        pair = differences[(differences["mode_label"] == row["mode_label"]) & (differences["speed_kt"] == row["speed_kt"])]
+        pair = differences[(differences["mode_label"] == row["mode_label"])
+                           & (differences["speed_kt"] == row["speed_kt"])]
         value = {q: pair[pair["quantity"] == q].iloc[0] for q in ("frequency", "damping")}
         fem_root = _root(value["frequency"]["fem"], value["damping"]["fem"])
         original = abs(_root(value["frequency"]["modal"], value["damping"]["modal"]) - fem_root)
