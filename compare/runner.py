@@ -280,8 +280,8 @@ def run(tasks: Sequence[Task], executor: Executor | None = None, workers: int | 
     task has to run (it counts airspeeds, and advances while a task runs when the solver reports them and the
     tasks run inline or in a local process pool), and otherwise (a log file, CI, a pipe: where a bar's carriage
     returns would be one unreadable line) prints one line per finished task to stderr (``progress_line``);
-    ``True`` forces the bar, ``False`` silences both. Ctrl-C raises ``Interrupted`` once pending work is cancelled and running
-    work abandoned; what finished before it is in the cache.
+    ``True`` forces the bar, ``False`` silences both. Ctrl-C raises ``Interrupted`` once pending work is
+    cancelled and running work abandoned; what finished before it is in the cache.
     """
     outcomes: list[Outcome | None] = [None] * len(tasks)
     pending: dict[str, list[int]] = {}  # cache key -> the tasks it answers
