@@ -376,11 +376,17 @@ def _check_airfoils(aero, where) -> None:
         raise CaseError(where("aero.airfoils"), "aero.airfoils", f"regions end at r/R = {edge}, expected 1.0")
 
 
-def load_case(path: str | Path) -> Case:
-    """Load, merge, validate and expand one case file."""
+def load_case(path: str | Path, overrides: dict[str, Any] | None = None, override_source: Path | None = None) -> Case:
+    """Load, merge, validate and expand one case file.
+
+    ``overrides`` (dotted model key -> TOML value) are set over the merged data before the sweeps expand (an
+    alternative reading of an assumption, cases.assumptions); errors in them name ``override_source``."""
     path = Path(path).resolve()
     chain = extends_chain(path)
     data, provenance = merged_data(chain)
+    for key, value in (overrides or {}).items():
+        _set(data, key, copy.deepcopy(value))
+        provenance[key] = Path(override_source or path)
     where = _where(provenance, path)
     info = build(CaseInfo, data.get("case", {}), "case", where)
     reference = build(Reference, data["reference"], "reference", where) if "reference" in data else None

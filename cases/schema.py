@@ -310,9 +310,12 @@ class Aerodynamics:
     root_cutout_r_over_R: float = spec(0.15625, unit="r/R", meaning="inner end of the aerodynamic span",
                                        source="paper text near Fig. 10", ge=0.0, lt=1.0,
             why='a fraction of the radius; below 1 so that the blade has an aerodynamic span (paper: 0.15625)')
-    panel_count: int = spec(17, meaning="equal-width aerodynamic panels from the root cutout to the tip, loads at centers",
+    panel_count: int = spec(17, meaning="aerodynamic panels from the root cutout to the tip, loads at centers",
                             source="paper: 17 aerodynamic segments; spacing assumption A-PANELS", ge=1,
             why='the lifting line needs at least one panel')
+    panel_spacing: str = spec("equal", meaning="panel widths: equal, or cosine (edge i at the root cutout plus "
+                              "(R - cutout)(1 - cos(pi i / N)) / 2: narrow at root and tip)",
+                              source="assumption A-PANELS", choices=("equal", "cosine"))
     airfoils: tuple[AirfoilRegion, ...] = spec((), meaning="C81 tables by radial region (section_model = c81)",
                                                source="paper near Fig. 10; Ref. 10")
 
