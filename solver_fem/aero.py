@@ -57,6 +57,16 @@ class SectionLoads:
     mach: np.ndarray
 
 
+def panel_edges_in(aero: Aerodynamics, radius_in: float) -> np.ndarray:
+    """Panel edges (in) from the root cutout to the tip (A-PANELS): equal widths, or cosine spacing, whose edge i
+    sits at the fraction sin^2(pi i / 2N) of the aerodynamic span (narrow panels at root and tip)."""
+    root_in = aero.root_cutout_r_over_R * radius_in
+    if aero.panel_spacing == "equal":
+        return np.linspace(root_in, radius_in, aero.panel_count + 1)
+    angle = 0.5 * np.pi * np.arange(aero.panel_count + 1) / aero.panel_count
+    return root_in + (radius_in - root_in) * np.sin(angle) ** 2
+
+
 def _dot(a, b):
     return np.sum(a * b, axis=-1)
 
@@ -78,7 +88,7 @@ class LiftingLine:
 
     @classmethod
     def from_case(cls, rotor: Rotor, aero: Aerodynamics, operating: Operating | None = None) -> "LiftingLine":
-        edges = np.linspace(aero.root_cutout_r_over_R * rotor.radius_in, rotor.radius_in, aero.panel_count + 1)
+        edges = panel_edges_in(aero, rotor.radius_in)
         centers = 0.5 * (edges[1:] + edges[:-1])
         tables = TableSections.from_case(aero, rotor.radius_in, centers) if aero.section_model == "c81" else None
         sound = 12.0 * (operating.speed_of_sound_ft_per_s if operating is not None else 1116.5)

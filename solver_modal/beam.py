@@ -47,6 +47,7 @@ from cases.constants import GRAVITY_IN_PER_S2
 
 from .blade import Mount, PitchLink, mount, pitch_link
 from .kinematics import rotate_by_vector, rotation_angle_vector, rotation_from_vector, rotation_x
+from .panels import panel_edges
 from .rigid_blade import _legendre, gauss, section_offsets
 
 NODE_DOFS = ("v", "dv", "w", "dw", "alpha")
@@ -604,7 +605,7 @@ def build_beam_blade(case: SubCase) -> BeamBlade:
                          (bearing.ktheta_x_in_lb_per_rad, bearing.ktheta_y_in_lb_per_rad, bearing.ktheta_z_in_lb_per_rad)))
     link = pitch_link(case)
     a = m.aero
-    edges = np.linspace(a.root_cutout_r_over_R * R, R, a.panel_count + 1)
+    edges = panel_edges(a, R)
     omega = m.operating.rotor_speed_rpm * 2 * math.pi / 60.0
     return assemble(mesh, omega, book, 0.5 * (edges[1:] + edges[:-1]), np.diff(edges), CUFF_BLADE, bearings,
                     (measure["horn"], link.horn_pos - np.array([horn_x, 0.0, 0.0]), link), measure, mount(case))

@@ -30,6 +30,7 @@ from cases.constants import GRAVITY_IN_PER_S2, SLUG_PER_FT3_TO_LB_S2_PER_IN4, kn
 from .beam import BeamBlade, build_beam_blade
 from .blade import Blade
 from .elastic_blade import reference_blade
+from .panels import panel_edges
 from .airfoil import section_model
 from .rigid_blade import build_rigid_blade
 
@@ -144,9 +145,8 @@ def build_airframe(case: SubCase, lock_pylon: bool = False) -> AirframeModel:
 
 
 def panel_centres(case: SubCase) -> np.ndarray:
-    """Radial stations of the aerodynamic panels' centres (docs/design.md: equal widths from the root cutout)."""
-    a, R = case.model.aero, case.model.rotor.radius_in
-    edges = np.linspace(a.root_cutout_r_over_R * R, R, a.panel_count + 1)
+    """Radial stations of the aerodynamic panels' centres (docs/design.md; spacing A-PANELS)."""
+    edges = panel_edges(case.model.aero, case.model.rotor.radius_in)
     return 0.5 * (edges[1:] + edges[:-1])
 
 

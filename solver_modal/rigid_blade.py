@@ -21,6 +21,7 @@ from cases.constants import GRAVITY_IN_PER_S2
 
 from .blade import Mount, PitchLink, mount, pitch_link
 from .kinematics import complex_jacobian, rotation_from_vector, rotation_x
+from .panels import panel_edges
 
 SPAN_GAUSS_POINTS_BLADE = 10
 """Gauss points on the twisted blade: the section inertias rotate with the twist, so the
@@ -223,8 +224,7 @@ def build_rigid_blade(case: SubCase, lock_feathering: bool = False) -> RigidBlad
         dofs = ()
 
     a = case.model.aero
-    x0 = a.root_cutout_r_over_R * R
-    edges = np.linspace(x0, R, a.panel_count + 1)
+    edges = panel_edges(a, R)
     centres = 0.5 * (edges[1:] + edges[:-1])
     tw = np.where(centres >= blade_start, twist(centres), 0.0)
     zero = 0 * tw
