@@ -18,6 +18,7 @@ from .commands import UsageError, add_engine_commands
 from .nastran_command import add_nastran_command
 from .plugin_commands import add_plugin_commands
 from .runner import Interrupted
+from .sensitivity_command import add_sensitivity_command
 
 
 def _case_row(path, kind: str) -> dict:
@@ -150,6 +151,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_engine_commands(commands)
     add_nastran_command(commands)
     add_plugin_commands(commands)
+    add_sensitivity_command(commands)
     return parser
 
 

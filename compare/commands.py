@@ -162,8 +162,10 @@ def _tolerances(args: argparse.Namespace) -> Tolerances:
                       paper_band_kt=args.paper_band_kt, paper_band_approximate_kt=args.paper_band_approximate_kt)
 
 
-def _report(args: argparse.Namespace, tables, staging: Staging, solvers: list[str] | None = None) -> int:
-    """Compare the run's tables, write every table and report.html into the staging directory; the exit status."""
+def _report(args: argparse.Namespace, tables, staging: Staging, solvers: list[str] | None = None,
+            sensitivity=None) -> int:
+    """Compare the run's tables, write every table and report.html into the staging directory; the exit status.
+    ``sensitivity`` (compare.sensitivity rows, reproduce) adds the assumption ranges of the paper comparisons."""
     from .report import summary_view, write_report  # matplotlib and scipy.optimize: only when reporting
     from .study import compare_run, label_matching_notes, write_outputs
 
@@ -171,7 +173,12 @@ def _report(args: argparse.Namespace, tables, staging: Staging, solvers: list[st
     _check_baseline(baseline, solvers or list(dict.fromkeys(tables.runs["solver"])))
     comparison = compare_run(tables, _tolerances(args), solvers, baseline)
     write_outputs(comparison, staging.path)
-    write_report(comparison, staging.path)
+    extra = ()
+    if sensitivity is not None:
+        from .sensitivity_report import write_ranges
+
+        extra = (write_ranges(comparison, sensitivity, staging.path),)
+    write_report(comparison, staging.path, extra)
     view = summary_view(comparison.summary)
     if not view.empty:
         print(view.to_string(index=False, max_colwidth=40))
@@ -219,7 +226,13 @@ def _compare(args: argparse.Namespace, subcases: list[SubCase], command: str) ->
     staging = _staging(args, command, args.out)
     try:
         outcomes = _run(args, subcases, [s for s in args.solvers if s not in dict(imported)], staging, imported)
-        status = _report(args, read_run(staging.path), staging, solvers)
+        sensitivity = None
+        if command == "reproduce":  # the assumption ranges: computed with --sensitivity, else what is cached
+            from .sensitivity_command import reproduce_sensitivity
+
+            sensitivity = reproduce_sensitivity(args, subcases, [s for s in args.solvers if s not in dict(imported)])
+            outcomes += sensitivity.outcomes
+        status = _report(args, read_run(staging.path), staging, solvers, sensitivity)
         _publish(staging, [s.id for s in subcases])
         return max(status, _computation_status(outcomes))
     finally:
@@ -361,6 +374,10 @@ def add_engine_commands(commands) -> None:
     _verdict_options(p)
     p.set_defaults(run=_cmd_compare)
     p = commands.add_parser("reproduce", help="compare every paper case the solvers support, then the report")
+    p.add_argument("--sensitivity", action="store_true",
+                   help="also run every applicable alternative reading of ASSUMPTIONS.md on each sub-case with a "
+                        "paper value (costs one more run per alternative and sub-case) and report the range of "
+                        "flutter speeds they span; without it the report shows the ranges already cached")
     _comparison_options(p)
     _execution_options(p)
     _verdict_options(p)

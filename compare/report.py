@@ -407,8 +407,8 @@ def _fan_section(analyses, solvers: tuple[str, ...]) -> str:
     return "\n".join(parts)
 
 
-def write_report(comparison: Comparison, out_dir: Path) -> Path:
-    """report.html in out_dir; returns its path."""
+def write_report(comparison: Comparison, out_dir: Path, extra_sections: tuple[str, ...] = ()) -> Path:
+    """report.html in out_dir; returns its path. ``extra_sections`` (HTML) follow the paper trends."""
     out = Path(out_dir) / "report.html"
     assign_styles(comparison.solvers)
     tol = comparison.tolerances
@@ -429,7 +429,7 @@ def write_report(comparison: Comparison, out_dir: Path) -> Path:
         "<h2>Summary</h2>",
         *(f"<p class='note'>{html.escape(note)}</p>" for note in label_matching_notes(comparison)),
         summary_section(comparison.summary, comparison.cases),
-        "<h2 id='trends'>The paper's stated effects</h2>", trend_section(comparison.trends),
+        "<h2 id='trends'>The paper's stated effects</h2>", trend_section(comparison.trends), *extra_sections,
         *(_case_section(comparison, c, shapes) for c in comparison.cases),
     ]
     out.parent.mkdir(parents=True, exist_ok=True)

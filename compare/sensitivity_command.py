@@ -1,0 +1,157 @@
+"""`whirlpair sensitivity CASE... --out DIR`: every applicable alternative reading, one at a time, with the solvers.
+
+Writes sensitivity.csv (and .parquet): per (assumption, alternative, sub-case, solver) the flutter speed of the
+case's followed mode and its change from the baseline reading, skipped alternatives with their reasons; and
+tornado_CASE.png per case. Exit codes as `whirlpair run`: 0 when everything asked for was computed, 1 when a run
+failed or dropped airspeeds or nothing was computed, 2 for bad input (before any computing), 130 on Ctrl-C.
+"""
+
+from __future__ import annotations
+
+import argparse
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import pandas as pd
+
+from cases.assumptions import Assumption, load_assumptions
+from cases.loader import Case, SubCase, load_case
+from cases.results import write_table
+
+from .cache import ResultCache
+from .commands import (
+    DEFAULT_SOLVERS,
+    UsageError,
+    _cache,
+    _computation_status,
+    _execution_options,
+    _executor,
+    _publish,
+    _staging,
+    select,
+    solver_names,
+)
+from .paper import reference_for
+from .runner import Outcome, plan, run
+from .sensitivity import (
+    BASELINE,
+    Variant,
+    cached_outcomes,
+    sensitivity_table,
+    subcases_to_run,
+    variants,
+)
+from .solvers import SolverNotFound
+
+SHOWN = ["assumption", "alternative", "subcase_id", "solver", "status", "flutter_speed_kt", "change_kt"]
+
+
+def case_variants(subcases: Sequence[SubCase], records: Sequence[Assumption]) -> tuple[list[Case], list[Variant]]:
+    """The cases of the selected sub-cases, and their variants restricted to the selected members."""
+    by_case: dict[str, list[str]] = {}
+    paths = {}
+    for sub in subcases:
+        by_case.setdefault(sub.case_id, []).append(sub.id)
+        paths[sub.case_id] = sub.path
+    cases = [load_case(paths[c]) for c in by_case]
+    return cases, [v for case in cases for v in variants(case, records, by_case[case.id])]
+
+
+def sensitivity_outcomes(found: Sequence[Variant], solvers: Sequence[str], cache: ResultCache, *, compute: bool,
+                         executor=None, workers: int | None = None) -> list[Outcome]:
+    """The outcomes of every sub-case the variants need: run (cached results reused), or only those cached."""
+    try:
+        tasks = plan(subcases_to_run(found), list(solvers))
+    except SolverNotFound as exc:
+        raise UsageError(str(exc)) from None
+    if compute:
+        return run(tasks, executor=executor, workers=workers, cache=cache)
+    return [o for o in cached_outcomes(tasks, cache) if o is not None]
+
+
+@dataclass(frozen=True, kw_only=True)
+class ReproduceSensitivity:
+    """What `reproduce` reports of the assumption sensitivity: the table, the outcomes it rests on, whether they
+    were computed (--sensitivity) or only read from the cache, and how many runs it needed."""
+
+    table: pd.DataFrame
+    outcomes: list[Outcome]
+    computed: bool
+    needed: int
+
+
+def reproduce_sensitivity(args: argparse.Namespace, subcases: Sequence[SubCase],
+                          solvers: Sequence[str]) -> ReproduceSensitivity:
+    """The sensitivity of every sub-case with a paper value: run with --sensitivity, else read from the cache."""
+    loaded = {path: load_case(path) for path in dict.fromkeys(s.path for s in subcases)}
+    referenced = [s for s in subcases if reference_for(loaded[s.path].reference, s.member) is not None]
+    cases, found = case_variants(referenced, load_assumptions())
+    needed = len(subcases_to_run(found)) * len(solvers)
+    if args.sensitivity:
+        print(_cost_line(cases, found, solvers))
+    cache = _cache(args)
+    with _executor(args) as executor:
+        outcomes = sensitivity_outcomes(found, solvers, cache, compute=args.sensitivity, executor=executor,
+                                        workers=args.workers)
+    table = sensitivity_table(found, solvers, {(o.subcase_id, o.solver): o for o in outcomes})
+    if not args.sensitivity:
+        print(f"assumption ranges: {len(outcomes)} of {needed} runs are in the cache (--sensitivity computes them)")
+    return ReproduceSensitivity(table=table, outcomes=list(outcomes) if args.sensitivity else [],
+                                computed=args.sensitivity, needed=needed)
+
+
+def _cost_line(cases: list[Case], found: list[Variant], solvers: Sequence[str]) -> str:
+    applied = [v for v in found if v.alternative is not None and not v.skipped]
+    skipped = [v for v in found if v.skipped]
+    runs = len(subcases_to_run(found)) * len(solvers)
+    return (f"sensitivity: {len(cases)} cases, {len(applied)} alternatives apply, {len(skipped)} skipped; "
+            f"{runs} solver runs (baseline included; cached ones are reused)")
+
+
+def _cmd_sensitivity(args: argparse.Namespace) -> int:
+    records = load_assumptions()
+    subcases = select(args.cases, False)
+    cases, found = case_variants(subcases, records)
+    print(_cost_line(cases, found, args.solvers))
+    cache = _cache(args)
+    staging = _staging(args, "sensitivity", args.out)
+    try:
+        with _executor(args) as executor:
+            outcomes = sensitivity_outcomes(found, args.solvers, cache, compute=True, executor=executor,
+                                            workers=args.workers)
+        table = sensitivity_table(found, args.solvers, {(o.subcase_id, o.solver): o for o in outcomes})
+        write_table(table, staging.path, "sensitivity")
+        from .tornado import tornado_chart  # matplotlib: only when charting
+
+        charts = [tornado_chart(table, c.id, list(args.solvers), staging.path / f"tornado_{c.id}.png")
+                  for c in cases]
+        _print_table(table)
+        for case, chart in zip(cases, charts, strict=True):
+            print(f"tornado: {args.out / chart.name}" if chart else f"tornado: none for {case.id} (no alternative "
+                  "has a flutter-speed change)")
+        print(f"table: {args.out / 'sensitivity.csv'}")
+        _publish(staging, [s.id for s in subcases])
+        return _computation_status(outcomes)
+    finally:
+        staging.discard()
+
+
+def _print_table(table: pd.DataFrame) -> None:
+    ran = table[table["status"] != "skipped"]
+    if not ran.empty:
+        print(ran[SHOWN].to_string(index=False, float_format=lambda v: f"{v:.3f}"))
+    skipped = table[table["status"] == "skipped"].drop_duplicates(["assumption", "alternative", "reason"])
+    for row in skipped.itertuples():
+        if row.assumption != BASELINE:
+            print(f"skipped {row.assumption} {row.alternative} ({row.case_id}): {row.reason}")
+
+
+def add_sensitivity_command(commands) -> None:
+    p = commands.add_parser("sensitivity", help="run every applicable alternative reading of ASSUMPTIONS.md, one "
+                            "at a time; write the flutter-speed changes (sensitivity.csv) and a tornado per case")
+    p.add_argument("cases", nargs="+", help="case ids (fig03_single_load_path), sub-case ids (CASE[param=value]) "
+                   "or .toml paths")
+    p.add_argument("--solvers", type=solver_names, default=list(DEFAULT_SOLVERS), metavar="NAME,NAME,...",
+                   help="the installed solvers to run (default modal,fem; `whirlpair solvers` lists them)")
+    _execution_options(p)
+    p.set_defaults(run=_cmd_sensitivity)
