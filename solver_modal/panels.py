@@ -13,7 +13,7 @@ def panel_edges(aero: Aerodynamics, radius_in: float) -> np.ndarray:
     Cosine spacing puts edge i at the projection of equal angles pi i / N on a half circle over the span, so panels
     narrow toward the root cutout and the tip, where the load gradients are steepest."""
     start = aero.root_cutout_r_over_R * radius_in
-    fraction = np.arange(aero.panel_count + 1) / aero.panel_count
-    if aero.panel_spacing == "cosine":
-        fraction = 0.5 * (1.0 - np.cos(np.pi * fraction))
+    if aero.panel_spacing == "equal":
+        return np.linspace(start, radius_in, aero.panel_count + 1)
+    fraction = 0.5 * (1.0 - np.cos(np.pi * np.arange(aero.panel_count + 1) / aero.panel_count))
     return start + (radius_in - start) * fraction
