@@ -217,6 +217,22 @@ def applicability(alternative: Alternative, case: Case) -> str:
     return ""
 
 
+def swept_pair(alternative: Alternative, chosen: dict[str, Any], case: Case) -> tuple[SubCase, SubCase] | None:
+    """Where the case itself sweeps the alternative's one field over both the chosen and the alternative value
+    (Fig. 6 runs both rotor-mass accountings): (the member with the chosen value, the member with the
+    alternative's). The alternative's result is then that member's; None otherwise."""
+    if not alternative.available or len(alternative.settings) != 1:
+        return None
+    (key, value), = alternative.settings.items()
+    sweep = next((s for s in case.sweeps if s.key == key and not s.scale), None)
+    if sweep is None or key not in chosen:
+        return None
+    members = {s.sweep_value: s for s in case.subcases if s.sweep_parameter == sweep.name}
+    if chosen[key] in members and value in members:
+        return members[chosen[key]], members[value]
+    return None
+
+
 def apply(alternative: Alternative, case: Case, records_file: Path = RECORDS_FILE) -> Case:
     """The case loaded with the alternative's field values over its own (errors name the records file)."""
     return load_case(case.path, overrides=alternative.settings, override_source=records_file)

@@ -5,8 +5,10 @@ The alternatives are cases.assumptions records. A case under an alternative is t
 alternative's field values over its own; its sub-cases run through compare's plan, runner and result cache like
 any other (a sub-case id gets the suffix ``@A-ID:name``), and each solver's flutter speed of the followed mode is
 found as the comparison finds it (compare.analysis, both solvers tracked and labelled together). An alternative
-that cannot change a case (not yet available, a field the case sweeps, a condition the case does not meet, a value
-the case already has) is a skipped row with its reason, never silence.
+that cannot change a case (not yet available, a condition the case does not meet, a value the case already has) is
+a skipped row with its reason, never silence. Where the case itself sweeps the alternative's field over both
+values (Fig. 6's rotor-mass accountings), the alternative's row is the sweep member with its value, its change
+measured from the member with the chosen value.
 """
 
 from __future__ import annotations
@@ -18,7 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from cases.assumptions import Alternative, Assumption, alternatives, applicability, apply, changed_subcases
+from cases.assumptions import Alternative, Assumption, applicability, apply, changed_subcases, swept_pair
 from cases.loader import Case, SubCase
 
 from .analysis import analyze_subcase
@@ -62,12 +64,16 @@ def variants(case: Case, records: Sequence[Assumption], members: Sequence[str] |
     names (their sub-case ids; None: all)."""
     chosen = [s for s in case.subcases if members is None or s.id in members]
     found = [Variant(case=case, alternative=None, pairs=tuple((s, s) for s in chosen))]
-    for alt in alternatives(tuple(records)):
+    ids = {s.id for s in chosen}
+    for record, alt in ((r, a) for r in records for a in r.alternatives):
+        swept = swept_pair(alt, record.chosen, case)
+        if swept is not None and swept[0].id in ids:  # the case's own sweep holds the alternative: its member
+            found.append(Variant(case=case, alternative=alt, pairs=((swept[0], tagged(swept[1], alt)),)))
+            continue
         why = applicability(alt, case)
         if why:
             found.append(Variant(case=case, alternative=alt, skipped=why))
             continue
-        ids = {s.id for s in chosen}
         pairs = tuple((b, tagged(o, alt)) for b, o in changed_subcases(alt, case, apply(alt, case)) if b.id in ids)
         found.append(Variant(case=case, alternative=alt, pairs=pairs,
                              skipped="" if pairs else "changes none of the sub-cases (they already have this reading "

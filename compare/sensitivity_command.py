@@ -140,10 +140,10 @@ def _print_table(table: pd.DataFrame) -> None:
     ran = table[table["status"] != "skipped"]
     if not ran.empty:
         print(ran[SHOWN].to_string(index=False, float_format=lambda v: f"{v:.3f}"))
-    skipped = table[table["status"] == "skipped"].drop_duplicates(["assumption", "alternative", "reason"])
-    for row in skipped.itertuples():
-        if row.assumption != BASELINE:
-            print(f"skipped {row.assumption} {row.alternative} ({row.case_id}): {row.reason}")
+    skipped = table[(table["status"] == "skipped") & (table["assumption"] != BASELINE)]
+    for (assumption, alternative, reason), rows in skipped.groupby(["assumption", "alternative", "reason"],
+                                                                    sort=False):
+        print(f"skipped {assumption} {alternative} ({', '.join(rows['case_id'])}): {reason}")
 
 
 def add_sensitivity_command(commands) -> None:

@@ -142,3 +142,15 @@ def test_an_entry_of_assumptions_md_without_a_record_is_refused(tmp_path):
     path = _write(tmp_path, _all_but("A-PRECONE"))
     with pytest.raises(CaseError, match="no record for A-PRECONE"):
         load_assumptions(path, tmp_path / "ASSUMPTIONS.md")
+
+
+def test_a_case_sweeping_the_alternative_pairs_its_members(records, paper):
+    from cases.assumptions import swept_pair
+
+    record = next(r for r in records if r.id == "A-MASS")
+    fig06 = next(c for c in paper if c.id == "fig06_rigid_rotor_wing")
+    chosen, other = swept_pair(record.alternatives[0], record.chosen, fig06)
+    assert chosen.member == "rotor_mass_accounting=remove_lumped_mass"
+    assert other.member == "rotor_mass_accounting=add_on_top"
+    fig03 = next(c for c in paper if c.id == "fig03_single_load_path")
+    assert swept_pair(record.alternatives[0], record.chosen, fig03) is None

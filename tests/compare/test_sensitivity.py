@@ -151,3 +151,14 @@ def test_the_fake_solvers_run_through_the_same_machinery(tmp_path, fakes):
     ran = table[table["status"] != "skipped"]
     assert set(ran["solver"]) == {"modal", "fem"} and len(ran) == 2 * len(RAN)
     assert (ran["change_kt"] == 0.0).all()
+
+
+def test_a_sweep_holding_the_alternative_gives_its_row_from_the_member(tmp_path, fakes):
+    # Fig. 6 sweeps the rotor-mass accounting (A-MASS) over both readings: the counted-twice row is the add_on_top
+    # member, measured from the remove_lumped_mass member, with no extra run
+    out = tmp_path / "out"
+    base = "fig06_rigid_rotor_wing[rotor_mass_accounting=remove_lumped_mass]"
+    assert _main("sensitivity", base, "--solvers", "modal", "--out", out, "--workers", 1, "--no-cache") == 0
+    table = pd.read_csv(out / "sensitivity.csv", keep_default_na=False, na_values=[""])
+    mass = table[table["assumption"] == "A-MASS"]
+    assert len(mass) == 1 and mass["subcase_id"].iloc[0] == base and mass["status"].iloc[0] != "skipped"
