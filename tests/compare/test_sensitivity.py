@@ -162,3 +162,20 @@ def test_a_sweep_holding_the_alternative_gives_its_row_from_the_member(tmp_path,
     table = pd.read_csv(out / "sensitivity.csv", keep_default_na=False, na_values=[""])
     mass = table[table["assumption"] == "A-MASS"]
     assert len(mass) == 1 and mass["subcase_id"].iloc[0] == base and mass["status"].iloc[0] != "skipped"
+
+
+@pytest.mark.slow
+def test_both_solvers_implement_every_alternative_alike(tmp_path):
+    # parity under each alternative as under the baseline readings: on Fig. 3 (-15 deg) the baseline solvers agree
+    # to 0.004 kt (README "Status"); 0.05 kt leaves ten times that, still 40 times inside the 2 kt parity tolerance,
+    # so an alternative implemented differently in one solver (a panel layout, an inflow switch) shows. About
+    # 2 min: solver_fem takes about 20 s per run here.
+    out = tmp_path / "out"
+    assert _main("sensitivity", SUBCASE, "--out", out, "--workers", 2, "--cache-dir", tmp_path / "cache") == 0
+    table = pd.read_csv(out / "sensitivity.csv", keep_default_na=False, na_values=[""])
+    ran = table[table["status"] != "skipped"].pivot_table(index=["assumption", "alternative"], columns="solver",
+                                                          values=["flutter_speed_kt", "change_kt"])
+    assert len(ran) == len(RAN)
+    gap = (ran[("flutter_speed_kt", "fem")] - ran[("flutter_speed_kt", "modal")]).abs()
+    assert (gap < 0.05).all(), gap
+    assert ((ran[("change_kt", "fem")] - ran[("change_kt", "modal")]).abs() < 0.05).all()
