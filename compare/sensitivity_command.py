@@ -105,7 +105,7 @@ def _cost_line(cases: list[Case], found: list[Variant], solvers: Sequence[str]) 
     skipped = [v for v in found if v.skipped]
     runs = len(subcases_to_run(found)) * len(solvers)
     return (f"sensitivity: {len(cases)} cases, {len(applied)} alternatives apply, {len(skipped)} skipped; "
-            f"{runs} solver runs (baseline included; cached ones are reused)")
+            f"{runs} solver runs, baseline included (a run already cached, or identical to another, is not repeated)")
 
 
 def _cmd_sensitivity(args: argparse.Namespace) -> int:

@@ -16,12 +16,13 @@ from .sensitivity import BASELINE  # noqa: E402
 
 def tornado_rows(table: pd.DataFrame, case_id: str) -> pd.DataFrame:
     """The rows of one case the chart draws: alternatives (not the baseline) with a finite change, one bar label
-    per (alternative, sub-case), ordered by the largest |change| over the solvers, largest at the top."""
+    per (alternative, sub-case: its sweep value in brackets), ordered by the largest |change| over the solvers,
+    largest at the top."""
     rows = table[(table["case_id"] == case_id) & (table["assumption"] != BASELINE) & table["change_kt"].notna()]
     if rows.empty:
         return rows
     several = rows["subcase_id"].nunique() > 1
-    rows = rows.assign(bar=[f"{a} {n}" + (f" [{m}]" if several and m else "")
+    rows = rows.assign(bar=[f"{a} {n}" + (f" [{m.partition('=')[2]}]" if several and m else "")
                             for a, n, m in zip(rows["assumption"], rows["alternative"], rows["member"], strict=True)])
     order = rows.groupby("bar")["change_kt"].apply(lambda c: float(np.max(np.abs(c)))).sort_values()
     return rows.assign(rank=rows["bar"].map({bar: i for i, bar in enumerate(order.index)})).sort_values("rank")
@@ -42,7 +43,7 @@ def tornado_chart(table: pd.DataFrame, case_id: str, solvers: list[str], path: P
     ax.axvline(0.0, color="k", lw=0.8)
     ax.set_yticks(np.arange(len(bars)), bars, fontsize=8)
     ax.set_xlabel("flutter speed change from the baseline reading (kt)")
-    ax.set_title(f"{case_id}: assumption sensitivity of the followed mode", fontsize=10)
+    ax.set_title(f"{case_id}\nassumption sensitivity of the followed mode's flutter speed", fontsize=10)
     ax.legend(fontsize=8)
     fig.tight_layout()
     path = Path(path)
