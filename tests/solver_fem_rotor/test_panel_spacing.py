@@ -33,3 +33,23 @@ def test_cosine_spacing_closed_form():
     assert math.isclose(np.sum(widths), span, rel_tol=1e-14)
     assert math.isclose(np.sum(widths * centres), (R**2 - start**2) / 2, rel_tol=1e-14)
     assert math.isclose(centres[0], start + widths[0] / 2, rel_tol=1e-14)
+
+
+def _trim(spacing: str, panels: int) -> np.ndarray:
+    from solver_fem import analyze
+
+    sub = resolve("fig03_single_load_path[delta3_deg=-15]")[0]
+    aero = dataclasses.replace(sub.model.aero, panel_spacing=spacing, panel_count=panels)
+    operating = dataclasses.replace(sub.model.operating, speeds_kt=(120.0,))
+    sub = dataclasses.replace(sub, model=dataclasses.replace(sub.model, aero=aero, operating=operating))
+    return analyze(sub).trim[["commanded_collective_deg", "thrust_lb"]].iloc[0].to_numpy(dtype=float)
+
+
+def test_cosine_and_equal_panels_converge_to_one_trim_as_the_panels_multiply():
+    # both layouts are midpoint rules over one span, each with an O(h^2) error: the difference of their windmill
+    # trims (collective, thrust) quarters when the panel count doubles (measured 3.96 and 3.99 from 17 to 34 to
+    # 68); 3.5-4.5 allows the higher-order terms at 17 panels. About 3 s.
+    gaps = [_trim("cosine", n) - _trim("equal", n) for n in (17, 34, 68)]
+    for coarse, fine in zip(gaps, gaps[1:], strict=False):
+        assert np.all((3.5 < coarse / fine) & (coarse / fine < 4.5)), (coarse, fine)
+    assert np.all(np.abs(gaps[0]) > 1e-4)  # and the alternative does change the trim at the paper's 17 panels
