@@ -58,6 +58,13 @@ class ElementKinematics:
 
 
 def _apply(matrix, vector):
+    # A complex step through einsum takes its slow mixed-type path (~5x), and complex matmul's small kernels
+    # round differently with the arrays' alignment (results would vary from run to run in the last digit):
+    # real and imaginary parts as real einsums, the same values
+    if np.iscomplexobj(vector) and not np.iscomplexobj(matrix):
+        return _apply(matrix, vector.real) + 1j * _apply(matrix, vector.imag)
+    if np.iscomplexobj(matrix) and not np.iscomplexobj(vector):
+        return _apply(matrix.real, vector) + 1j * _apply(matrix.imag, vector)
     return np.einsum("...ij,...j->...i", matrix, vector)
 
 
@@ -84,19 +91,17 @@ class FrameBlock:
     @staticmethod
     def frame_data(model, time_s):
         """(orientations, angular velocities, origins) of all the model's frames at time_s, stacked."""
-        omegas = np.stack([np.asarray(f.angular_velocity_rad_per_s, float) for f in model.frames])
+        omegas, orientations, origins = model.frame_constants()
         # Frame.orientation for every frame in one call
-        return (exp_map(time_s * omegas) @ np.stack([f.orientation_at_t0 for f in model.frames]), omegas,
-                np.stack([np.asarray(f.origin, float) for f in model.frames]))
+        return exp_map(time_s * omegas) @ orientations, omegas, origins
 
     @classmethod
     def gather(cls, model, state, group, frame_data=None):
         """The group's node states; frame_data (from FrameBlock.frame_data at the state's time) saves
         recomputing the frames when many groups are gathered at once."""
         nodes = group.node_ids
-        node_dofs = model.node_dofs(nodes)
-        scalar_dofs = model.scalar_dofs(group.scalar_ids)
-        frames = model.node_frames[nodes]
+        node_dofs, scalar_dofs, frames = model.group_cache(group, "state indices", lambda: (
+            model.node_dofs(nodes), model.scalar_dofs(group.scalar_ids), model.node_frames[nodes]))
         orientations, omegas, origins = cls.frame_data(model, state.time_s) if frame_data is None else frame_data
         return cls(
             positions=state.positions[nodes],
@@ -114,8 +119,11 @@ class FrameBlock:
 
     def element_dofs(self, model, group):
         """Global DOF index of every element DOF, (n_elements, element_dof_count)."""
-        node_dofs = model.node_dofs(group.node_ids).reshape(group.node_ids.shape[0], -1)
-        return np.concatenate([node_dofs, model.scalar_dofs(group.scalar_ids)], axis=1)
+        def build():
+            node_dofs = model.node_dofs(group.node_ids).reshape(group.node_ids.shape[0], -1)
+            return np.concatenate([node_dofs, model.scalar_dofs(group.scalar_ids)], axis=1)
+
+        return model.group_cache(group, "element dofs", build)
 
     def to_inertial(self, element_index, dq=None, dv=None, da=None, with_rates=True):
         """ElementKinematics of elements element_index after perturbing their DOFs.
@@ -191,9 +199,11 @@ class FrameBlock:
         """
         n_nodes = self.positions.shape[1]
         n_node_dofs = DOFS_PER_NODE * n_nodes
-        lam_t = np.swapaxes(self.frame_orientations[element_index], -1, -2)
         node_forces = inertial_forces[:, :n_node_dofs].reshape(-1, n_nodes, 2, 3)
-        in_frame = np.einsum("bnij,bnkj->bnki", lam_t, node_forces)
+        lam = self.frame_orientations[element_index]
+        # rows (Lam^T F)^T = F^T Lam, as real matmuls (complex ones may round with alignment, see _apply)
+        in_frame = node_forces @ lam if not np.iscomplexobj(node_forces) else \
+            (node_forces.real @ lam) + 1j * (node_forces.imag @ lam)
         return np.concatenate(
             [in_frame.reshape(-1, n_node_dofs), inertial_forces[:, n_node_dofs:]], axis=1
         )
@@ -208,7 +218,11 @@ class FrameBlock:
         n_nodes = self.positions.shape[1]
         lam = self.frame_orientations[element_index]
         blocks = inertial_matrix.reshape(-1, n_nodes, 2, 3, n_nodes, 2, 3)
-        in_frame = np.einsum("bnji,bnpjmqk,bmkl->bnpimql", lam, blocks, lam)
+        # two batched products (a three-operand einsum is ~10x slower): each column block by its node's Lam,
+        # then each row block by Lam^T
+        right = blocks @ lam[:, None, None, None]                                # (b, n, p, j, m, q, l)
+        rows = right.reshape(right.shape[:4] + (-1,))                             # (b, n, p, j, m q l)
+        in_frame = (np.swapaxes(lam, -1, -2)[:, :, None] @ rows).reshape(right.shape)
         n_node_dofs = DOFS_PER_NODE * n_nodes
         full = np.zeros((in_frame.shape[0], self.element_dof_count, self.element_dof_count))
         full[:, :n_node_dofs, :n_node_dofs] = in_frame.reshape(-1, n_node_dofs, n_node_dofs)

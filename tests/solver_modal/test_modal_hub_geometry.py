@@ -10,11 +10,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from modal_testing import subcase, variant
+from test_modal_fig07 import crossing, energy_shares
 
 import solver_modal
 from cases.constants import GRAVITY_IN_PER_S2
-from modal_testing import subcase, variant
-from test_modal_fig07 import crossing, energy_shares
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "oracles"))
 from rotating_blade_oracle import table4_static_coning  # noqa: E402
@@ -67,7 +67,7 @@ def test_undersling_gimbal_frequencies_follow_the_symmetric_top(undersling_in):
 
 
 def test_undersling_changes_the_nutation_frequency_evenly_and_by_about_one_percent_at_4_percent_radius():
-    """The issue's figure: about -0.95 % in the nutation frequency at -4 % R with the case's 25 in-lb/rad gimbal
+    """The expected figure: about -0.95 % in the nutation frequency at -4 % R with the case's 25 in-lb/rad gimbal
     spring (measured -0.951 %, closed form and solver alike); even in u because only u^2 enters the inertia."""
     base = solver_gimbal_frequencies_hz(bare_rotor(0.0))
     under, over = (solver_gimbal_frequencies_hz(bare_rotor(u)) for u in (-1.92, 1.92))
@@ -134,7 +134,7 @@ def test_precone_moves_the_pitch_lag_coupling_against_the_hinge_mechanism():
     at 180 kt (feathering about the horn section's own span axis, cases.results "pitch"): K_pz -0.0139 (0 deg),
     -0.0077 (2.5 deg), -0.0017 (5 deg), the change +0.0123 at 5 deg against a hinge estimate of -0.136.
     solver_fem's geometrically exact beams give the same change on the Fig. 7 model to 2 %
-    (tests/solver_fem_rotor/test_mount_coupling.py), so it is the model's, not one formulation's."""
+    (tests/solver_fem/rotor/test_mount_coupling.py), so it is the model's, not one formulation's."""
     sc0, base = fig12_trim(0.0)
     sc5, coned = fig12_trim(5.0)
     change = coned["pitch_lag_coupling"] - base["pitch_lag_coupling"]
