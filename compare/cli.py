@@ -22,6 +22,7 @@ from .nastran_command import add_nastran_command
 from .plugin_commands import add_plugin_commands
 from .runner import Interrupted
 from .scope import refusals, runnable_by
+from .sensitivity_command import add_sensitivity_command
 from .solvers import solver_modules
 
 
@@ -161,6 +162,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_engine_commands(commands)
     add_nastran_command(commands)
     add_plugin_commands(commands)
+    add_sensitivity_command(commands)
     return parser
 
 
