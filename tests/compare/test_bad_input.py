@@ -22,13 +22,16 @@ CASE = "fig03_single_load_path[delta3_deg=-15]"
 FAKES = Path(__file__).resolve().parent / "fakes"
 REPO = Path(__file__).resolve().parents[2]
 DRIVER = """
-import sys
+import signal, sys
+signal.signal(signal.SIGINT, signal.default_int_handler)
 sys.path.insert(0, {fakes!r})
 from compare import cli, runner
 runner.SOLVER_MODULES.update(modal="fake_modal", fem="fake_slow")
 sys.exit(cli.main(sys.argv[1:]))
 """
-"""The CLI in a fresh interpreter, on the fake solvers (a slow FE one), for signals and concurrent runs."""
+"""The CLI in a fresh interpreter, on the fake solvers (a slow FE one), for signals and concurrent runs. It
+restores Python's Ctrl-C handler: a shell starts background jobs with SIGINT ignored, which the interpreter
+would inherit (the test's SIGINT then never arrives)."""
 
 
 def _main(*argv) -> int:

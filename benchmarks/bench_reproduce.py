@@ -1,0 +1,46 @@
+"""Time the main job: `whirlpair reproduce` over every paper case, both solvers, on a cold cache.
+
+Run: python benchmarks/bench_reproduce.py [--workers 2] [--keep DIR]. Not a test: it runs the whole paper
+(tens of minutes on two cores) in a fresh cache and output directory, then prints the wall time, the split of
+solver time between the solvers (the sum of each run's own wall time, so it exceeds the job's wall time by
+about the worker count) and the slowest runs, from the job's runs.csv.
+"""
+
+from __future__ import annotations
+
+import argparse
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import pandas as pd
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--keep", type=Path, help="write the report here instead of a temporary directory")
+    args = parser.parse_args()
+    with tempfile.TemporaryDirectory() as scratch:
+        out = args.keep or Path(scratch) / "report"
+        command = [sys.executable, "-m", "compare.cli", "reproduce", "--out", str(out), "--force",
+                   "--cache-dir", str(Path(scratch) / "cache"), "--workers", str(args.workers)]
+        start = time.perf_counter()
+        finished = subprocess.run(command, check=False)
+        wall = time.perf_counter() - start
+        runs = pd.read_csv(out / "runs.csv")
+    computed = runs[~runs["cached"].astype(bool)]
+    print(f"whirlpair reproduce, cold cache, {args.workers} workers: {wall / 60:.1f} min wall "
+          f"(exit {finished.returncode}); {len(runs)} solver runs, {len(computed)} computed "
+          f"(the rest share a model with a computed one)")
+    for solver, group in computed.groupby("solver"):
+        print(f"  {solver}: {group['wall_time_s'].sum() / 60:.1f} min of solver time over {len(group)} runs "
+              f"(median {group['wall_time_s'].median():.1f} s)")
+    slowest = computed.nlargest(8, "wall_time_s")[["subcase_id", "solver", "wall_time_s"]]
+    print("slowest runs:\n" + slowest.to_string(index=False))
+
+
+if __name__ == "__main__":
+    main()
