@@ -8,7 +8,6 @@ says whether an alternative can change a case (or why it is skipped) and ``apply
 
 from __future__ import annotations
 
-import dataclasses
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -17,9 +16,8 @@ from typing import Any
 from .catalog import PAPER_DIR
 from .errors import CaseError
 from .hashing import model_hash
-from .loader import Case, SubCase, load_case, read_toml
-from .schema import SECTIONS
-from .validate import convert, field_types, unwrap_optional
+from .loader import Case, SubCase, load_case, read_toml, schema_field
+from .validate import convert
 
 RECORDS_FILE = PAPER_DIR / "assumptions.toml"
 MARKDOWN_FILE = PAPER_DIR / "ASSUMPTIONS.md"
@@ -68,19 +66,8 @@ def markdown_ids(path: Path = MARKDOWN_FILE) -> list[str]:
 
 def field_spec(dotted: str) -> tuple[Any, dict] | None:
     """(type, metadata) of the physical-model field a dotted key names, or None."""
-    parts = dotted.split(".")
-    cls = SECTIONS.get(parts[0])
-    found = None
-    for part in parts[1:]:
-        if cls is None or not dataclasses.is_dataclass(cls):
-            return None
-        match = [f for f in dataclasses.fields(cls) if f.name == part]
-        if not match:
-            return None
-        tp, _ = unwrap_optional(field_types(cls)[part])
-        found = (tp, dict(match[0].metadata))
-        cls = tp if dataclasses.is_dataclass(tp) else None
-    return found
+    found = schema_field(dotted)
+    return None if found is None else (found[1], dict(found[0].metadata))
 
 
 def _check_values(values: Any, path: Path, key: str) -> dict[str, Any]:

@@ -225,12 +225,10 @@ def _set(data: dict, dotted: str, value: Any) -> None:
     node[parts[-1]] = value
 
 
-def _schema_field(dotted: str) -> dataclasses.Field | None:
-    """The schema field a dotted model key names, or None."""
+def schema_field(dotted: str) -> tuple[dataclasses.Field, Any] | None:
+    """(field, its type with Optional unwrapped) of the physical-model field a dotted key names, or None."""
     parts = dotted.split(".")
     cls = SECTIONS.get(parts[0])
-    if cls is None:
-        return None
     found = None
     for part in parts[1:]:
         if cls is None or not dataclasses.is_dataclass(cls):
@@ -238,8 +236,8 @@ def _schema_field(dotted: str) -> dataclasses.Field | None:
         match = [f for f in dataclasses.fields(cls) if f.name == part]
         if not match:
             return None
-        found = match[0]
         tp, _ = unwrap_optional(field_types(cls)[part])
+        found = (match[0], tp)
         cls = tp if dataclasses.is_dataclass(tp) else None
     return found
 
@@ -261,7 +259,7 @@ def parse_sweeps(raw: Any, path: Path) -> tuple[Sweep, ...]:
         key = item.get("key")
         if not isinstance(key, str):
             raise CaseError(path, f"{key_path}.key", "required: the dotted key of the swept parameter")
-        if _schema_field(key) is None:
+        if schema_field(key) is None:
             raise CaseError(path, f"{key_path}.key", f"'{key}' is not a parameter of the physical model")
         has_values, has_scale = "values" in item, "scale" in item
         if has_values == has_scale:
