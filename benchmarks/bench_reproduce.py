@@ -31,7 +31,8 @@ def main() -> None:
         finished = subprocess.run(command, check=False)
         wall = time.perf_counter() - start
         runs = pd.read_csv(out / "runs.csv")
-    computed = runs[~runs["cached"].astype(bool)]
+    # sub-cases with one model share one run (its row repeats, same wall time): count each model once
+    computed = runs[~runs["cached"].astype(bool)].drop_duplicates(["solver", "model_hash", "solver_hash"])
     print(f"whirlpair reproduce, cold cache, {args.workers} workers: {wall / 60:.1f} min wall "
           f"(exit {finished.returncode}); {len(runs)} solver runs, {len(computed)} computed "
           f"(the rest share a model with a computed one)")
