@@ -46,6 +46,9 @@ WHERE = {
     ("modal", "aero_states"): ("unsteady", 3, {}),
     ("modal", "trim_tolerance"): ("rigid", 1e-3, {}),
     ("modal", "trim_max_iterations"): ("rigid", 1, {}),
+    # Jones' two lags against the default five: C(k) errors 0.0145 and 0.0006 (5 against 6 differs by less
+    # than the probe's run-to-run noise on a rigid rotor)
+    ("fem", "aero_lag_states"): ("unsteady", 2, {}),
     ("fem", "elements_yoke"): ("elastic", 3, {}),
     ("fem", "elements_cuff"): ("elastic", 2, {}),
     ("fem", "elements_blade"): ("elastic", 4, {}),

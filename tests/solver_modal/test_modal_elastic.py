@@ -75,12 +75,16 @@ def test_cantilever_torsion_converges_to_the_exact_roots_at_second_order():
     polar = 2e-3
     errors = []
     for n in (8, 16, 32):
-        mesh = uniform_beam(n, flap_ei=1e8, chord_ei=1e8, gj=1.0, flap_inertia=polar / 2, chord_inertia=polar / 2)
+        # bending 1e4 stiffer than torsion keeps the three lowest roots torsional (first bending ~350 rad/s,
+        # third torsion 176 rad/s); a 1e8 contrast left the first root's 1e-4 error with ~3e-5 of rounding that
+        # changed with the BLAS thread count (rates 2.47 on one thread, 1.82 on two)
+        mesh = uniform_beam(n, flap_ei=1e4, chord_ei=1e4, gj=1.0, flap_inertia=polar / 2, chord_inertia=polar / 2)
         w = frequencies(mesh, 0.0)[:3]
         errors.append(np.abs(w / ((2 * np.arange(1, 4) - 1) * math.pi / 2 * math.sqrt(1.0 / polar)) - 1))
-    # linear torsion elements with consistent inertia: error O(h^2), each halving divides it by ~4
+    # linear torsion elements with consistent inertia: error O(h^2), each halving divides it by 4 (measured
+    # rates 2.0001-2.0074 on one and two threads; 0.05 leaves room for the next order's h^4 term and nothing else)
     rates = np.log2(errors[0] / errors[1]), np.log2(errors[1] / errors[2])
-    assert np.all(np.array(rates) > 1.9), rates
+    assert np.all(np.abs(np.array(rates) - 2.0) < 0.05), rates
     assert errors[2][0] < 2e-4, errors[2]   # 32 elements: (pi h)^2 / 48-level error of the first mode
 
 
