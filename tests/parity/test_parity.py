@@ -3,10 +3,11 @@
 These are the guard later physics changes run against. The default run covers
 a representative sub-case of each modeling stage: the rigid pylon with the
 single load path (Fig. 3), the rigid dual-load-path rotor on the wing modes
-(Fig. 6, which covers the dual load path of Figs. 4-5 too) and the elastic
-rotor (Fig. 7, at 8 of its 18 airspeeds: REPRESENTATIVE_SPEEDS_KT). Measured
-on two loaded cores: Fig. 3 about 25 s, Fig. 6 about 30 s, Fig. 7 about 140 s
-for the whole sweep. Every paper sub-case, whole, is in the slow set
+(Fig. 6, which covers the dual load path of Figs. 4-5 too), the elastic
+rotor (Fig. 7) and the elastic rotor with unsteady aerodynamics and airfoil
+tables (Fig. 10), each elastic one at 8 of its 18 airspeeds
+(REPRESENTATIVE_SPEEDS_KT). Measured on two quiet cores: Fig. 3 about 7 s, Fig. 6
+about 9 s, Fig. 7 about 12 s, Fig. 10 about 21 s. Every paper sub-case, whole, is in the slow set
 (``pytest -m slow tests/parity``). A sub-case a solver
 does not support yet, or whose airfoil tables are missing, is skipped with
 that reason: a parity test never passes without comparing.
@@ -53,6 +54,7 @@ REPRESENTATIVE = {
     "fig03_single_load_path[delta3_deg=-15]",
     "fig06_rigid_rotor_wing[rotor_mass_accounting=remove_lumped_mass]",
     "fig07_elastic_rotor",
+    "fig10_xv15_airfoils",
 }
 SUBCASES = {s.id: s for case in paper_cases() for s in case.subcases}
 
@@ -74,11 +76,14 @@ Refinement to 19 modes brought the Fig. 7 differences to 0.10-0.48 of their size
 difference that refinement does not cut by 40 % is not convergence toward the FE model and fails."""
 
 
-REPRESENTATIVE_SPEEDS_KT = {"fig07_elastic_rotor": (30.0, 60.0, 100.0, 150.0, 170.0, 180.0, 190.0, 200.0)}
-"""The default run's elastic sub-case at 8 of its 18 airspeeds (the full sweep is in the slow set): the ends,
-the regressive-lag crossing region and every speed around the wing-beam flutter crossing (180-190 kt), so the
-flutter verdict is formed on the same 10-kt grid; the FE sweep costs in proportion to its speeds (~140 s for
-all 18 on two loaded cores)."""
+REPRESENTATIVE_SPEEDS_KT = {"fig07_elastic_rotor": (30.0, 60.0, 100.0, 150.0, 170.0, 180.0, 190.0, 200.0),
+                            "fig10_xv15_airfoils": (30.0, 100.0, 150.0, 160.0, 170.0, 180.0, 190.0, 200.0)}
+"""The default run's elastic sub-cases at 8 of their 18 airspeeds (the full sweeps are in the slow set): Fig. 7
+(quasi-steady) at the ends, the regressive-lag crossing region and every speed around the wing-beam flutter
+crossing (180-190 kt); Fig. 10 (unsteady aerodynamics, C81 tables: the whole aerodynamic model of Figs. 10-19)
+at every speed around its three crossings (wing torsion ~175, wing beam ~182, wing chord ~187 kt). The
+flutter verdicts are formed on the same 10-kt grid as the full sweeps; the FE sweeps cost in proportion to
+their speeds."""
 
 
 KNOWN_DIFFERENCES = {
