@@ -29,10 +29,13 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from cases.constants import SLUG_PER_FT3_TO_LB_S2_PER_IN4, knots_to_in_per_s
-from cases.schema import Aerodynamics, Operating, Rotor
+from cases.schema import Aerodynamics, FemNumerics, Operating, Rotor
 from solver_fem.airfoil_tables import TableSections
 from solver_fem.fe.rotations import cross
 from solver_fem.unsteady import WagnerRealization, realization
+
+DEFAULT_LAG_STATES = FemNumerics().aero_lag_states
+"""The lagged angles per panel when none are asked for: the schema's default, defined there once."""
 
 
 @dataclass
@@ -85,11 +88,11 @@ class LiftingLine:
     tables: TableSections | None = None
     unsteady: bool = False
     speed_of_sound_in_per_s: float = field(default=1116.5 * 12.0)
-    wagner: WagnerRealization = field(default_factory=realization)
+    wagner: WagnerRealization = field(default_factory=lambda: realization(DEFAULT_LAG_STATES))
 
     @classmethod
     def from_case(cls, rotor: Rotor, aero: Aerodynamics, operating: Operating | None = None,
-                  lag_states: int = 2) -> LiftingLine:
+                  lag_states: int = DEFAULT_LAG_STATES) -> LiftingLine:
         edges = panel_edges_in(aero, rotor.radius_in)
         centers = 0.5 * (edges[1:] + edges[:-1])
         tables = TableSections.from_case(aero, rotor.radius_in, centers) if aero.section_model == "c81" else None

@@ -76,7 +76,7 @@ class WagnerRealization:
         return np.asarray(speed_over_semichord, float)[..., None] * self.rates
 
 
-def realization(lag_states: int = 2) -> WagnerRealization:
+def realization(lag_states: int) -> WagnerRealization:
     """The realization with `lag_states` lagged angles per panel: Jones' for 2, a fit for 3 to 6."""
     if lag_states == 2:
         amplitudes, rates = JONES

@@ -4,7 +4,7 @@ import io
 import sys
 
 from cases import resolve
-from compare.runner import OK, Outcome, plan, progress_line, run
+from compare.runner import OK, InlineExecutor, Outcome, _airspeed_queue, execute, plan, progress_line, run
 
 FIG03 = "fig03_single_load_path"
 
@@ -77,13 +77,9 @@ def test_the_bar_counts_airspeeds_and_advances_inside_a_task(fake_modules, monke
     speeds = len(resolve(FIG03)[0].model.operating.speeds_kt)
     assert f"{4 * speeds}/{4 * speeds}" in err.getvalue() and "airspeed" in err.getvalue()
 
-    from compare.runner import InlineExecutor, _airspeed_queue
-
     advanced = []
     queue, manager = _airspeed_queue(InlineExecutor(), advanced.append, enabled=True)
     assert manager is None
-    from compare.runner import execute
-
     task = plan(resolve(f"{FIG03}[delta3_deg=-15]"), ["modal"])[0]
     outcome = execute(task, queue, "key")
     assert outcome.status == OK and advanced == ["key"] * speeds

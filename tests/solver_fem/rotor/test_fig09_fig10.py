@@ -12,13 +12,11 @@ reproducibility is 1e-7), so 1 kt is a change of the model, not noise.
 
 from __future__ import annotations
 
-import dataclasses
 import multiprocessing
 from concurrent.futures import ProcessPoolExecutor
 
 import pytest
-
-from cases import resolve
+from rotor_testing import variant
 
 pytestmark = pytest.mark.slow
 
@@ -48,14 +46,6 @@ def test_fig10_wing_beam_flutter_speed(tools):
             < tools.flutter_speed(tools.follow(tools.analyzed(FIG9), "wing_beam")))
 
 
-def _with_lags(subcase_id: str, lags: int, speeds_kt: tuple[float, ...]):
-    (subcase,) = resolve(subcase_id)
-    fem = dataclasses.replace(subcase.numerics.fem, aero_lag_states=lags)
-    operating = dataclasses.replace(subcase.model.operating, speeds_kt=speeds_kt)
-    return dataclasses.replace(subcase, numerics=dataclasses.replace(subcase.numerics, fem=fem),
-                               model=dataclasses.replace(subcase.model, operating=operating))
-
-
 def _analyze(subcase):
     import solver_fem
 
@@ -75,7 +65,7 @@ def test_flutter_crossings_converge_in_the_lag_count(tools):
     its shallow damping (0.02-0.1 % critical) at 0.018 %/kt."""
     runs = [(case, lags) for case in ("fig09_unsteady_aero", "fig10_xv15_airfoils") for lags in (2, 5, 6)
             if not (case == "fig09_unsteady_aero" and lags == 2)]
-    subcases = [_with_lags(case, lags, CROSSING_SPEEDS_KT) for case, lags in runs]
+    subcases = [variant(case, fem=dict(aero_lag_states=lags), speeds=CROSSING_SPEEDS_KT) for case, lags in runs]
     with ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("fork")) as pool:
         results = dict(zip(runs, pool.map(_analyze, subcases)))
 

@@ -2,11 +2,11 @@
 
 from __future__ import annotations
 
-import dataclasses
 import math
 
 import numpy as np
 import pytest
+from rotor_testing import variant
 from tolerance import assert_near_equal
 
 import solver_fem.fe as fe
@@ -21,23 +21,6 @@ from solver_fem.trim import quasi_static_predictor, set_flight, steady_trim, zer
 FIG3 = "fig03_single_load_path[delta3_deg=-15]"
 FIG4 = "fig04_dual_load_path[delta3_deg=-15]"
 FIG6 = "fig06_rigid_rotor_wing[rotor_mass_accounting=remove_lumped_mass]"
-
-
-def subcase(name, speeds=None, rotor=None, airframe=None, pylon=None, fem=None):
-    (s,) = resolve(name)
-    model = s.model
-    if rotor:
-        model = dataclasses.replace(model, rotor=dataclasses.replace(model.rotor, **rotor))
-    if pylon:
-        af = model.airframe
-        model = dataclasses.replace(model, airframe=dataclasses.replace(
-            af, rigid_pylon=dataclasses.replace(af.rigid_pylon, **pylon)))
-    if speeds is not None:
-        model = dataclasses.replace(model, operating=dataclasses.replace(model.operating, speeds_kt=tuple(speeds)))
-    numerics = s.numerics
-    if fem:
-        numerics = dataclasses.replace(numerics, fem=dataclasses.replace(numerics.fem, **fem))
-    return dataclasses.replace(s, model=model, numerics=numerics)
 
 
 def build_pair(sc, airframe="case", **options):
@@ -108,7 +91,7 @@ def test_gimbal_modes_in_vacuum_sit_at_nu_plus_minus_one():
     # path, feathering locked, no section inertia, nu = 1.3, rotor structural damping off.
     i_g = 1.5 * blade_flap_inertia()
     spring = (1.3**2 - 1.0) * i_g * OMEGA**2
-    sc = subcase(FIG3, rotor=dict(gimbal_spring_in_lb_per_rad=spring, structural_damping_ratio=0.0))
+    sc = variant(FIG3, rotor=dict(gimbal_spring_in_lb_per_rad=spring, structural_damping_ratio=0.0))
     models = build_pair(sc, airframe="fixed", lock_feathering=True, section_inertia=False)
     result = vacuum_stability(sc, models)
     per_rev = np.sort(np.abs(result.eigenvalues.imag)) / OMEGA
@@ -133,7 +116,7 @@ def test_rigid_pylon_in_vacuum_free_gimbal_no_rotor_damping():
     # docs/design.md ladder 2: inertia ~52.5 lb-in-s^2 (rotor mass at the hub plus mast), 6.37 Hz, 2.5 %.
     inertia, f_hz, zeta = _expected_pylon()
     assert inertia == pytest.approx(52.5, abs=0.05)
-    sc = subcase(FIG3, rotor=dict(gimbal_spring_in_lb_per_rad=0.0, structural_damping_ratio=0.0))
+    sc = variant(FIG3, rotor=dict(gimbal_spring_in_lb_per_rad=0.0, structural_damping_ratio=0.0))
     # ideal disk (feathering locked, no section inertia): a free gimbal decouples exactly, so only the
     # linearization error (~1e-9) remains; 1e-6 leaves room without hiding a modelling slip
     models = build_pair(sc, lock_feathering=True, section_inertia=False)
@@ -180,7 +163,7 @@ def test_rigid_pylon_with_rotor_damping_matches_independent_three_dof_model():
     expected = lam[np.argmin(np.abs(lam.imag / (2 * math.pi) - f_hz))]
     zeta_expected = -expected.real / abs(expected)
     assert zeta_expected == pytest.approx(0.028, abs=0.001)   # docs/design.md "2.8 %"
-    sc = subcase(FIG3, rotor=dict(gimbal_spring_in_lb_per_rad=0.0, structural_damping_ratio=0.01))
+    sc = variant(FIG3, rotor=dict(gimbal_spring_in_lb_per_rad=0.0, structural_damping_ratio=0.01))
     models = build_pair(sc, lock_feathering=True, section_inertia=False)
     got = _pylon_root(vacuum_stability(sc, models), f_hz)
     # same physics, two derivations: agreement to the linearization error (1e-6 relative)
@@ -230,7 +213,7 @@ def _independent_zero_torque_pitch(speed_kt, sc):
 
 @pytest.mark.parametrize("speed_kt", [40.0, 120.0])
 def test_zero_torque_pitch_matches_independent_blade_element_quadrature(speed_kt):
-    sc = subcase(FIG3, speeds=[speed_kt])
+    sc = variant(FIG3, speeds=[speed_kt])
     trim = zero_torque_trim(build_fe_rotor(sc, airframe="held"), sc, speed_kt)
     assert trim.converged
     theta75, thrust, inflow = _independent_zero_torque_pitch(speed_kt, sc)
@@ -244,7 +227,7 @@ def test_zero_torque_pitch_matches_independent_blade_element_quadrature(speed_kt
 
 
 def test_multiblade_matrices_are_the_same_at_every_azimuth_in_axial_flow():
-    sc = subcase(FIG4, speeds=[100.0])
+    sc = variant(FIG4, speeds=[100.0])
     held, free = build_pair(sc)
     trim = zero_torque_trim(held, sc, 100.0)
     result = analyze_stability(held, free, sc, trim, coordinate_names(sc), 100.0)
@@ -272,15 +255,15 @@ def test_rotation_reversal_leaves_eigenvalues_unchanged(name, speed):
     # Table 3 modes are symmetric or antisymmetric about the X-Y plane, so mirroring the rotor (rotation
     # -1) maps the coupled system onto itself; the rigid pylon likewise. Equality to the linearization
     # error: 1e-6 of the largest root.
-    base, _ = _eigenvalues(subcase(name, speeds=[speed]))
-    mirrored, result = _eigenvalues(subcase(name, speeds=[speed], rotor=dict(rotation=-1)))
+    base, _ = _eigenvalues(variant(name, speeds=[speed]))
+    mirrored, result = _eigenvalues(variant(name, speeds=[speed], rotor=dict(rotation=-1)))
     assert (result.trim["status"] == "converged").all()
     assert np.abs(base - mirrored).max() <= 1e-6 * np.abs(base).max()
 
 
 def test_refining_trim_step_and_azimuth_stations_leaves_results_unchanged():
-    base, r0 = _eigenvalues(subcase(FIG3, speeds=[110.0]))
-    fine, r1 = _eigenvalues(subcase(FIG3, speeds=[110.0], fem=dict(trim_steps_per_rev=144, stability_azimuths=24)))
+    base, r0 = _eigenvalues(variant(FIG3, speeds=[110.0]))
+    fine, r1 = _eigenvalues(variant(FIG3, speeds=[110.0], fem=dict(trim_steps_per_rev=144, stability_azimuths=24)))
     # axial flow: the periodic solution is steady in the blade frames, so the step only enters through
     # the march's convergence; 1e-6 of the largest root is the linearization noise level
     assert np.abs(base - fine).max() <= 1e-6 * np.abs(base).max()
@@ -292,7 +275,7 @@ def test_refining_trim_step_and_azimuth_stations_leaves_results_unchanged():
 def test_march_from_a_perturbed_start_reaches_the_same_trim(steps):
     # The predictor only starts the march: from a start 1 deg off in collective and in blade pitch the
     # march and the collective controller must arrive at the same periodic zero-torque solution.
-    sc = subcase(FIG3, speeds=[100.0], fem=dict(trim_steps_per_rev=steps))
+    sc = variant(FIG3, speeds=[100.0], fem=dict(trim_steps_per_rev=steps))
     held = build_fe_rotor(sc, airframe="held")
     reference = zero_torque_trim(held, sc, 100.0)
     start = reference.states[0].copy()
@@ -309,7 +292,7 @@ def test_march_from_a_perturbed_start_reaches_the_same_trim(steps):
 @pytest.mark.slow   # ~50 s on two loaded cores (the monodromy matrix over one revolution); solver_modal's
 #                     Floquet test holds the same property in the default run
 def test_floquet_matches_constant_coefficient_in_axial_flow():
-    sc = subcase(FIG3, speeds=[100.0], fem=dict(floquet=True))
+    sc = variant(FIG3, speeds=[100.0], fem=dict(floquet=True))
     _, result = _eigenvalues(sc)
     e = result.eigen
     # paper: Floquet "produced results identical to the constant-coefficient approximation". The
@@ -326,7 +309,7 @@ def test_floquet_matches_constant_coefficient_in_axial_flow():
 def test_named_gimbal_coordinates_follow_the_shared_sign_convention():
     # cases/results.py: beta_k = gimbal_1c cos psi_k + gimbal_1s sin psi_k, flap positive upstream (-X).
     for rotation in (1, -1):
-        sc = subcase(FIG3, rotor=dict(rotation=rotation))
+        sc = variant(FIG3, rotor=dict(rotation=rotation))
         rotor = build_fe_rotor(sc, airframe="fixed")
         t = 0.123
         base = rotor.pitched_state(0.0, time_s=t)
