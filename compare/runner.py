@@ -235,6 +235,57 @@ def for_subcase(outcome: Outcome, subcase: SubCase) -> Outcome:
     return dataclasses.replace(outcome, subcase_id=subcase.id, result=result, reason=reason)
 
 
+def with_speeds(subcase: SubCase, speeds_kt: Sequence[float]) -> SubCase:
+    """The sub-case at other airspeeds (the same model and numerics otherwise)."""
+    operating = dataclasses.replace(subcase.model.operating, speeds_kt=tuple(speeds_kt))
+    return dataclasses.replace(subcase, model=dataclasses.replace(subcase.model, operating=operating))
+
+
+def leading_speeds(outcome: Outcome, subcase: SubCase, numerics_section: str | None = None) -> Outcome:
+    """The outcome of a longer sweep cut to ``subcase``'s airspeeds, which are its first ones.
+
+    A solver analyses the airspeeds of a sweep in order, each from the ones before it (a predictor, a warm
+    start) and never from later ones, so the first rows of a sweep are what the shorter sweep computes: solver_fem
+    bit for bit, solver_modal to 1e-10 (tests/compare/test_runner.py measures both). Fig. 19's sweeps to 300 kt
+    begin with Fig. 18's to 200 kt."""
+    source, outcome = outcome.subcase_id, for_subcase(outcome, subcase)
+    if outcome.result is None:
+        return outcome
+    from cases.hashing import model_hash, solver_hash
+
+    speeds = [float(v) for v in subcase.model.operating.speeds_kt]
+    stamp = {"model_hash": model_hash(subcase), "solver_hash": solver_hash(subcase, outcome.solver, numerics_section)}
+    cut = {name: table[table["speed_kt"].astype(float).isin(speeds)].assign(**stamp).reset_index(drop=True)
+           if "speed_kt" in table else table for name, table in (("eigen", outcome.result.eigen),
+                                                                 ("trim", outcome.result.trim))}
+    result = dataclasses.replace(outcome.result, **cut, **stamp, run_time_s=0.0)  # the time is the longer run's
+    status, reason = classify(result, subcase)
+    served = f"the first {len(speeds)} airspeeds of {source}'s sweep"
+    return dataclasses.replace(outcome, result=result, status=status, wall_time_s=0.0,
+                               reason=f"{reason}; {served}" if reason else served)
+
+
+def _longest_sweeps(tasks: Sequence[Task], keys: Mapping[int, str]) -> dict[int, int]:
+    """For each task (index) whose airspeeds begin another task's longer sweep of the same model, solver and
+    numerics, the index of the longest such task: its run answers both (``leading_speeds``)."""
+    groups: dict[str, list[int]] = {}
+    for i in keys:
+        task = tasks[i]
+        groups.setdefault(cache_key(with_speeds(task.subcase, ()), task.solver, task.module, task.numerics_section),
+                          []).append(i)
+    longest = {}
+    for members in groups.values():
+        by_length = sorted(members, key=lambda i: -len(tasks[i].subcase.model.operating.speeds_kt))
+        for i in by_length:
+            speeds = tuple(tasks[i].subcase.model.operating.speeds_kt)
+            for j in by_length:
+                other = tuple(tasks[j].subcase.model.operating.speeds_kt)
+                if len(other) > len(speeds) and other[:len(speeds)] == speeds:
+                    longest[i] = j
+                    break
+    return longest
+
+
 def progress_line(finished: int, total: int, outcome: Outcome, serves: int = 1) -> str:
     """The line a non-terminal run prints when a task finishes: count, sub-case, solver, status, wall time, and
     the reason's first 100 characters for anything but ok (the full reason is in runs.csv)."""
@@ -276,27 +327,40 @@ def run(tasks: Sequence[Task], executor: Executor | None = None, workers: int | 
         cache: ResultCache = ResultCache(None), progress: bool | None = None) -> list[Outcome]:
     """Outcomes of ``tasks``, in task order. An executor passed in is used and left open; one made here is shut down.
 
-    Tasks with the same cache key run once. ``progress=None`` shows the bar on a terminal when more than one
-    task has to run (it counts airspeeds, and advances while a task runs when the solver reports them and the
-    tasks run inline or in a local process pool), and otherwise (a log file, CI, a pipe: where a bar's carriage
-    returns would be one unreadable line) prints one line per finished task to stderr (``progress_line``);
-    ``True`` forces the bar, ``False`` silences both. Ctrl-C raises ``Interrupted`` once pending work is
-    cancelled and running work abandoned; what finished before it is in the cache.
+    Tasks with the same cache key run once, and a task whose airspeeds are the first ones of a longer sweep of
+    the same model takes them from that sweep (``leading_speeds``). ``progress=None`` shows the bar on a
+    terminal when more than one task has to run (it counts airspeeds, and advances while a task runs when the
+    solver reports them and the tasks run inline or in a local process pool), and otherwise (a log file, CI, a
+    pipe: where a bar's carriage returns would be one unreadable line) prints one line per finished task to
+    stderr (``progress_line``); ``True`` forces the bar, ``False`` silences both. Ctrl-C raises ``Interrupted``
+    once pending work is cancelled and running work abandoned; what finished before it is in the cache.
     """
     outcomes: list[Outcome | None] = [None] * len(tasks)
-    pending: dict[str, list[int]] = {}  # cache key -> the tasks it answers
+    keys: dict[int, str] = {}
     for i, task in enumerate(tasks):
         if task.subcase.status != "ready":
             missing = ", ".join(os.path.basename(t) for t in task.subcase.missing_airfoil_tables)
             outcomes[i] = Outcome(subcase_id=task.subcase.id, solver=task.solver, status=SKIPPED,
                                   reason=f"{task.subcase.status}: {missing}")
-            continue
-        key = cache_key(task.subcase, task.solver, task.module, task.numerics_section)
-        hit = None if key in pending else cache.get(key)
-        if hit is not None:
-            outcomes[i] = dataclasses.replace(for_subcase(hit, task.subcase), cached=True)
         else:
+            keys[i] = cache_key(task.subcase, task.solver, task.module, task.numerics_section)
+    hits = {key: cache.get(key) for key in set(keys.values())}
+    for i, key in keys.items():
+        if hits[key] is not None:
+            outcomes[i] = dataclasses.replace(for_subcase(hits[key], tasks[i].subcase), cached=True)
+    longest = _longest_sweeps(tasks, keys)
+    pending: dict[str, list[int]] = {}  # cache key -> the tasks it answers
+    cut: dict[str, list[int]] = {}  # cache key -> the tasks whose sweeps begin its sweep
+    for i, key in keys.items():
+        if hits[key] is not None:
+            continue
+        if i not in longest:
             pending.setdefault(key, []).append(i)
+        elif hits[keys[longest[i]]] is not None:
+            outcomes[i] = dataclasses.replace(leading_speeds(hits[keys[longest[i]]], tasks[i].subcase,
+                                                                       tasks[i].numerics_section), cached=True)
+        else:
+            cut.setdefault(keys[longest[i]], []).append(i)
     if pending:
         own = executor is None
         pool = default_executor(workers) if own else executor
@@ -338,13 +402,18 @@ def run(tasks: Sequence[Task], executor: Executor | None = None, workers: int | 
                         cache.put(key, outcome)
                     for i in pending[key]:
                         outcomes[i] = for_subcase(outcome, tasks[i].subcase)
+                    for i in cut.get(key, ()):
+                        outcomes[i] = leading_speeds(outcome, tasks[i].subcase, tasks[i].numerics_section)
+                        if outcome.status != FAILED:
+                            cache.put(keys[i], outcomes[i])
                     finished += 1
                     bar.set_postfix_str(f"{finished}/{len(futures)} runs; {outcome.subcase_id} {outcome.solver}",
                                         refresh=False)
                     bar.update(airspeeds[key] - reported[key])      # a solver that reports none, or stopped early
                     reported[key] = airspeeds[key]
                     if lines:
-                        print(progress_line(finished, len(futures), outcome, len(pending[key])), file=sys.stderr,
+                        print(progress_line(finished, len(futures), outcome,
+                                                       len(pending[key]) + len(cut.get(key, ()))), file=sys.stderr,
                               flush=True)
         except KeyboardInterrupt:
             if own:
@@ -353,7 +422,8 @@ def run(tasks: Sequence[Task], executor: Executor | None = None, workers: int | 
             else:
                 for future in futures:
                     future.cancel()
-            raise Interrupted(finished + (len(tasks) - sum(map(len, pending.values()))), len(tasks)) from None
+            waiting = sum(map(len, pending.values())) + sum(map(len, cut.values()))
+            raise Interrupted(finished + len(tasks) - waiting, len(tasks)) from None
         finally:
             bar.close()
             if manager is not None:

@@ -2,9 +2,11 @@
 
 import dataclasses
 
+import numpy as np
 import pytest
 
 from cases import resolve
+from cases.hashing import model_hash
 from compare.cache import ResultCache, source_hash
 from compare.runner import FAILED, OK, SKIPPED, Task, plan, run
 
@@ -118,3 +120,45 @@ def test_one_physical_model_under_two_ids_runs_once_and_is_stamped_with_each_id(
         assert set(outcome.result.eigen["subcase_id"]) == {subcase.id}
         assert set(outcome.result.trim["case_id"]) == {subcase.case_id}
     assert again[0].cached
+
+
+def _at_speeds(subcase, speeds_kt):
+    operating = dataclasses.replace(subcase.model.operating, speeds_kt=tuple(speeds_kt))
+    return dataclasses.replace(subcase, model=dataclasses.replace(subcase.model, operating=operating))
+
+
+def test_a_sweep_that_begins_a_longer_one_of_the_same_model_is_cut_from_it(tmp_path, monkeypatch, fake_modules):
+    # as Fig. 18's sweeps to 200 kt begin Fig. 19's to 300 kt: the longer one runs, the shorter is its first rows
+    import fake_modal
+
+    calls = []
+    monkeypatch.setattr(fake_modal, "analyze", lambda s, _analyze=fake_modal.analyze: calls.append(s) or _analyze(s))
+    base = resolve(FIG03)[0]
+    short, long = _at_speeds(base, (100.0, 110.0)), _at_speeds(base, (100.0, 110.0, 120.0))
+    other = _at_speeds(base, (110.0, 120.0))        # not a beginning of the long sweep: runs on its own
+    cache = ResultCache(tmp_path / "cache")
+    outcomes = run(plan([short, long, other], ["modal"], fake_modules), workers=1, cache=cache)
+    assert [tuple(s.model.operating.speeds_kt) for s in calls] == [(100.0, 110.0, 120.0), (110.0, 120.0)]
+    cut, full = outcomes[0], outcomes[1]
+    assert cut.status == OK and "the first 2 airspeeds of" in cut.reason
+    assert list(cut.result.eigen["speed_kt"].unique()) == [100.0, 110.0]
+    columns = [c for c in cut.result.eigen.columns if c not in ("model_hash", "solver_hash")]
+    first_rows = full.result.eigen[full.result.eigen["speed_kt"] <= 110.0].reset_index(drop=True)
+    assert cut.result.eigen[columns].equals(first_rows[columns])
+    assert set(cut.result.eigen["model_hash"]) == {model_hash(short)} != {model_hash(long)}
+    again = run(plan([short], ["modal"], fake_modules), workers=1, cache=cache)   # cached under its own key
+    assert again[0].cached and again[0].result.eigen.equals(cut.result.eigen) and len(calls) == 2
+
+
+def test_the_real_solvers_compute_a_sweeps_first_airspeeds_as_the_shorter_sweep_does():
+    # the premise of cutting a sweep from a longer one (compare.runner.leading_speeds): each airspeed depends
+    # only on those before it. Relative to each root's magnitude, solver_modal repeats to 1e-14 (measured);
+    # solver_fem to its run-to-run noise, which is not zero: two runs of the same sweep in one process differ by
+    # up to 1.8e-7 on the ~940 Hz flap roots now and then (on two of six tries), so it is held to 1e-6
+    elastic = resolve("fig07_elastic_rotor")[0]
+    short, long = _at_speeds(elastic, (170.0,)), _at_speeds(elastic, (170.0, 180.0))
+    for solver, tolerance in (("modal", 1e-10), ("fem", 1e-6)):
+        (alone,), (full,) = (run(plan([s], [solver]), workers=1) for s in (short, long))   # two separate runs
+        first = full.result.eigen[full.result.eigen["speed_kt"] == 170.0]
+        roots = [t["real_per_s"].to_numpy() + 1j * t["imag_rad_per_s"].to_numpy() for t in (alone.result.eigen, first)]
+        assert np.max(np.abs(roots[0] - roots[1]) / np.abs(roots[0])) <= tolerance, solver
