@@ -178,7 +178,7 @@ def _report(args: argparse.Namespace, tables, staging: Staging, solvers: list[st
         from .sensitivity_report import write_ranges
 
         extra = (write_ranges(comparison, sensitivity, staging.path),)
-    write_report(comparison, staging.path, extra)
+    write_report(comparison, staging.path, extra, getattr(args, "workers", None))
     view = summary_view(comparison.summary)
     if not view.empty:
         print(view.to_string(index=False, max_colwidth=40))

@@ -4,6 +4,9 @@ provenance."""
 from __future__ import annotations
 
 import html
+import multiprocessing
+import os
+from concurrent.futures import ProcessPoolExecutor
 from datetime import UTC, datetime
 from pathlib import Path
 
@@ -421,8 +424,37 @@ def _fan_section(analyses, solvers: tuple[str, ...]) -> str:
     return "\n".join(parts)
 
 
-def write_report(comparison: Comparison, out_dir: Path, extra_sections: tuple[str, ...] = ()) -> Path:
-    """report.html in out_dir; returns its path. ``extra_sections`` (HTML) follow the paper trends."""
+_FORKED: tuple[Comparison, dict[str, str]] | None = None
+"""The comparison and shape choices a forked section worker inherited (_case_sections)."""
+
+
+def _inherit(comparison: Comparison, shapes: dict[str, str]) -> None:
+    global _FORKED
+    _FORKED = (comparison, shapes)
+
+
+def _forked_case_section(case_id: str) -> str:
+    comparison, shapes = _FORKED
+    return _case_section(comparison, case_id, shapes)
+
+
+def _case_sections(comparison: Comparison, shapes: dict[str, str], workers: int | None) -> list[str]:
+    """Every case's section, drawn in ``workers`` forked processes (default one per CPU): the plots are most of a
+    report's cost (the whole paper: 112 PNGs, ~110 s of CPU). Forked, so the workers share the comparison's tables
+    instead of pickling them; where fork is not available, in this process."""
+    ids = list(comparison.cases)
+    workers = min(workers or os.cpu_count() or 1, len(ids))
+    if workers < 2 or "fork" not in multiprocessing.get_all_start_methods():
+        return [_case_section(comparison, c, shapes) for c in ids]
+    with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("fork"), initializer=_inherit,
+                             initargs=(comparison, shapes)) as pool:
+        return list(pool.map(_forked_case_section, ids))
+
+
+def write_report(comparison: Comparison, out_dir: Path, extra_sections: tuple[str, ...] = (),
+                 workers: int | None = None) -> Path:
+    """report.html in out_dir; returns its path. ``extra_sections`` (HTML) follow the paper trends; ``workers``:
+    processes drawing the case sections (default one per CPU)."""
     out = Path(out_dir) / "report.html"
     assign_styles(comparison.solvers)
     tol = comparison.tolerances
@@ -444,7 +476,7 @@ def write_report(comparison: Comparison, out_dir: Path, extra_sections: tuple[st
         *(f"<p class='note'>{html.escape(note)}</p>" for note in label_matching_notes(comparison)),
         summary_section(comparison.summary, comparison.cases),
         "<h2 id='trends'>The paper's stated effects</h2>", trend_section(comparison.trends), *extra_sections,
-        *(_case_section(comparison, c, shapes) for c in comparison.cases),
+        *_case_sections(comparison, shapes, workers),
     ]
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text("<!doctype html><html><head><meta charset='utf-8'><title>whirlpair report</title>"

@@ -196,3 +196,23 @@ def test_compare_end_to_end_writes_the_trend_table_from_the_fake_solvers(tmp_pat
     assert "fig11_undersling_2" not in trends.index    # no sub-case of it in the run
     page = (out / "report.html").read_text()
     assert "The paper's stated effects" in page and "120.0 kt → 51.0 kt (-69.0 kt)" in page
+
+
+def test_case_sections_drawn_in_worker_processes_are_those_drawn_inline(tmp_path, fake_modules, monkeypatch):
+    # the report draws its case sections in forked workers (compare.report._case_sections): the same page
+    from compare import cli
+    from compare.report import write_report
+    from compare.runner import SOLVER_MODULES
+    from compare.store import read_run
+    from compare.study import compare_run
+    from compare.tolerances import Tolerances
+
+    for solver, module in fake_modules.items():
+        monkeypatch.setitem(SOLVER_MODULES, solver, module)
+    run_dir = tmp_path / "run"
+    assert cli.main(["compare", "fig03_single_load_path", "fig04_dual_load_path", "--out", str(run_dir),
+                     "--workers", "1", "--no-cache"]) == 0
+    comparison = compare_run(read_run(run_dir), Tolerances())
+    pages = [re.sub(r"made \S+ \S+ UTC", "", write_report(comparison, tmp_path / f"w{n}", workers=n).read_text())
+             for n in (1, 2)]
+    assert pages[0].count("<h2 id='fig0") == 2 and pages[0] == pages[1]
