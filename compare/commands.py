@@ -162,16 +162,64 @@ def _tolerances(args: argparse.Namespace) -> Tolerances:
                       paper_band_kt=args.paper_band_kt, paper_band_approximate_kt=args.paper_band_approximate_kt)
 
 
+REFINED_TABLE = "refined_modal"
+"""The eigen rows of solver_modal's refined runs (compare.truncation) in an output directory, so that `whirlpair
+report` forms the same parity verdicts without running a solver."""
+
+
+def _refined_runs(args: argparse.Namespace, staging: Staging):
+    """compare.study.Refine for compare and reproduce: solver_modal's refined runs of the sub-cases asked for,
+    through the runner and the cache, their eigen rows also written to the staging directory."""
+    from .truncation import MODAL, refined_modal
+
+    def refine(subcases: list[SubCase]):
+        refined = [refined_modal(s) for s in subcases]
+        print(f"truncation check: solver_modal's refined basis on {len(refined)} elastic sub-cases with "
+              "differences outside tolerance")
+        with _executor(args) as executor:
+            outcomes = run(plan(refined, [MODAL]), executor=executor, workers=args.workers, cache=_cache(args))
+        for o in outcomes:
+            if o.status not in HAS_RESULTS:
+                print(f"warning: refined solver_modal run of {o.subcase_id} {o.status}: {o.reason}; its differences "
+                      "stay unexplained", file=sys.stderr)
+        tables = outcome_tables(outcomes, {s.id: s for s in refined})
+        write_table(tables.eigen, staging.path, REFINED_TABLE, provenance(tables.runs))
+        return tables.eigen
+
+    return refine
+
+
+def _stored_refined(run_dir: Path, staging: Staging):
+    """compare.study.Refine for `report`: the refined runs the directory holds (none: nothing is explained)."""
+    import pandas as pd
+
+    path = Path(run_dir) / f"{REFINED_TABLE}.parquet"
+    stored = pd.read_parquet(path) if path.is_file() else pd.DataFrame()
+
+    def refine(subcases: list[SubCase]):
+        missing = [s.id for s in subcases if stored.empty or s.id not in set(stored["subcase_id"])]
+        if missing:
+            print(f"note: {run_dir} holds no refined solver_modal run of {len(missing)} sub-cases with differences "
+                  f"outside tolerance ({', '.join(missing[:3])}{', ...' if len(missing) > 3 else ''}): their "
+                  "differences stay unexplained (`whirlpair compare` runs them)", file=sys.stderr)
+        if not stored.empty:
+            write_table(stored, staging.path, REFINED_TABLE)
+        return stored
+
+    return refine
+
+
 def _report(args: argparse.Namespace, tables, staging: Staging, solvers: list[str] | None = None,
-            sensitivity=None) -> int:
+            sensitivity=None, refine=None) -> int:
     """Compare the run's tables, write every table and report.html into the staging directory; the exit status.
-    ``sensitivity`` (compare.sensitivity rows, reproduce) adds the assumption ranges of the paper comparisons."""
+    ``sensitivity`` (compare.sensitivity rows, reproduce) adds the assumption ranges of the paper comparisons;
+    ``refine`` (compare.study.Refine) tests the elastic sub-cases' differences for modal truncation."""
     from .report import summary_view, write_report  # matplotlib and scipy.optimize: only when reporting
     from .study import compare_run, label_matching_notes, write_outputs
 
     baseline = getattr(args, "baseline", None)
     _check_baseline(baseline, solvers or list(dict.fromkeys(tables.runs["solver"])))
-    comparison = compare_run(tables, _tolerances(args), solvers, baseline)
+    comparison = compare_run(tables, _tolerances(args), solvers, baseline, refine)
     write_outputs(comparison, staging.path)
     extra = ()
     if sensitivity is not None:
@@ -232,7 +280,7 @@ def _compare(args: argparse.Namespace, subcases: list[SubCase], command: str) ->
 
             sensitivity = reproduce_sensitivity(args, subcases, [s for s in args.solvers if s not in dict(imported)])
             outcomes += sensitivity.outcomes
-        status = _report(args, read_run(staging.path), staging, solvers, sensitivity)
+        status = _report(args, read_run(staging.path), staging, solvers, sensitivity, _refined_runs(args, staging))
         _publish(staging, [s.id for s in subcases])
         return max(status, _computation_status(outcomes))
     finally:
@@ -279,7 +327,7 @@ def _cmd_report(args: argparse.Namespace) -> int:
     staging = _staging(args, "report", args.dir, replaces_itself=True)
     try:
         write_run(staging.path, tables)
-        status = _report(args, tables, staging)
+        status = _report(args, tables, staging, refine=_stored_refined(args.dir, staging))
         _publish(staging, list(dict.fromkeys(tables.runs["subcase_id"])))
         return status
     finally:

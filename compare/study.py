@@ -4,16 +4,17 @@ differences, summary."""
 from __future__ import annotations
 
 import json
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
-from cases.loader import Case, load_case
+from cases.loader import Case, SubCase, load_case
 from cases.results import write_table
 
+from . import truncation
 from .analysis import SubcaseAnalysis, analyze_subcase, difference_rows, labelled_eigen, subcase_ids
 from .campbell import campbell_table
 from .flutter import NO_DATA, FlutterResult
@@ -28,6 +29,11 @@ from .trends import load_trends, trend_table
 DEFAULT_SOLVERS = ("modal", "fem")
 """The pair `whirlpair compare` runs when no --solvers is given; a run of one solver is reported beside it."""
 OUTPUT_TABLES = ("eigen", "trim", "flutter", "differences", "summary", "dropped", "trends", "campbell")
+EXPLAINED_BY = "explained_by"
+"""Column of the differences table: 'truncation' on a failing comparison that solver_modal's refined run
+explains (compare.truncation), else empty."""
+Refine = Callable[[list[SubCase]], pd.DataFrame]
+"""Sub-cases -> the eigen rows of solver_modal's refined run of each (compare.truncation.refined_modal)."""
 NOT_FOUND = "not_found"
 """Status of the followed mode in a solver that has results but no mode of that label."""
 
@@ -96,8 +102,11 @@ def reported_solvers(runs: pd.DataFrame, solvers: Sequence[str] | None = None,
 
 
 def compare_run(tables: RunTables, tolerances: Tolerances = Tolerances(), solvers: Sequence[str] | None = None,
-                baseline: str | None = None) -> Comparison:
-    """Analyze a run: ``solvers`` (default: those of the run) against ``baseline`` (default: the first)."""
+                baseline: str | None = None, refine: Refine | None = None) -> Comparison:
+    """Analyze a run: ``solvers`` (default: those of the run) against ``baseline`` (default: the first).
+
+    ``refine`` (sub-cases -> eigen rows of solver_modal's refined run of each) lets the elastic sub-cases' failing
+    modal/FE comparisons be tested for truncation (compare.truncation); without it they stay failures."""
     runs = tables.runs
     solvers = reported_solvers(runs, solvers, baseline)
     cases: dict[str, Case] = {}
@@ -114,6 +123,12 @@ def compare_run(tables: RunTables, tolerances: Tolerances = Tolerances(), solver
         analyses[subcase_id] = analyze_subcase(subcases[subcase_id], eigen, baseline=solvers[0])
         eigen_parts.append(labelled_eigen(analyses[subcase_id], eigen))
 
+    rows_of = {sub_id: difference_rows(analysis, tolerances) for sub_id, analysis in analyses.items()}
+    for rows in rows_of.values():
+        for row in rows:
+            row[EXPLAINED_BY] = ""
+    if refine is not None:
+        _explain_truncation(rows_of, subcases, tables.eigen, refine, tolerances, solvers[0])
     flutter_rows, difference, summary = [], [], []
     for case in cases.values():
         members = [s for s in case.subcases if s.id in analyses]
@@ -122,9 +137,8 @@ def compare_run(tables: RunTables, tolerances: Tolerances = Tolerances(), solver
             analysis = analyses[sub.id]
             paper = _paper(case, sub.member, followed, tolerances, solvers)
             flutter_rows += _flutter_rows(case, analysis, paper)
-            rows = difference_rows(analysis, tolerances)
-            difference += rows
-            summary.append(_summary_row(case, analysis, runs, rows, paper, solvers))
+            difference += rows_of[sub.id]
+            summary.append(_summary_row(case, analysis, runs, rows_of[sub.id], paper, solvers))
     eigen_parts = [e for e in eigen_parts if not e.empty]
     eigen = pd.concat(eigen_parts, ignore_index=True, sort=False) if eigen_parts else pd.DataFrame()
     flutter = pd.DataFrame(flutter_rows)
@@ -134,6 +148,28 @@ def compare_run(tables: RunTables, tolerances: Tolerances = Tolerances(), solver
         summary=pd.DataFrame(summary), dropped=dropped_speeds(runs, tables, subcases),
         trends=trend_table(load_trends(), flutter, eigen, runs, solvers),
         campbell=campbell_table(list(analyses.values())))
+
+
+def _explain_truncation(rows_of: dict[str, list[dict]], subcases: dict, eigen: pd.DataFrame, refine: Refine,
+                        tolerances: Tolerances, baseline: str) -> None:
+    """Mark the failing rows that solver_modal's refined run explains (compare.truncation) with EXPLAINED_BY."""
+    failing = {sub_id: [r for r in rows if r["verdict"] == FAIL and truncation.applies(subcases[sub_id], r)]
+               for sub_id, rows in rows_of.items()}
+    failing = {sub_id: rows for sub_id, rows in failing.items() if rows}
+    if not failing:
+        return
+    refined = refine([subcases[sub_id] for sub_id in failing])
+    for sub_id, rows in failing.items():
+        modal = _eigen_of(refined, sub_id, truncation.MODAL) if not refined.empty else pd.DataFrame()
+        if modal.empty:
+            continue                                     # no refined run: nothing is explained
+        own = {truncation.MODAL: modal, truncation.FEM: _eigen_of(eigen, sub_id, truncation.FEM)}
+        order = sorted(own, key=lambda s: s != baseline)
+        analysis = analyze_subcase(subcases[sub_id], {s: own[s] for s in order}, baseline=baseline)
+        refined_rows = difference_rows(analysis, tolerances)
+        for row, answer in zip(rows, truncation.explained(rows, rows_of[sub_id], modal, refined_rows)):
+            if answer:
+                row[EXPLAINED_BY] = "truncation"
 
 
 def _eigen_of(eigen: pd.DataFrame, subcase_id: str, solver: str) -> pd.DataFrame:
@@ -264,6 +300,7 @@ def _summary_row(case: Case, analysis: SubcaseAnalysis, runs: pd.DataFrame, diff
     verdicts = [r["verdict"] for r in followed_rows.values()]
     row["flutter_verdict"] = (FAIL if FAIL in verdicts else PASS) if verdicts else NOT_APPLICABLE
     row["failed_comparisons"] = sum(r["verdict"] == FAIL for r in differences)
+    row["truncation_explained"] = sum(r["verdict"] == FAIL and r[EXPLAINED_BY] == "truncation" for r in differences)
     row["parity_verdict"] = _parity(analysis, solvers[0], analysis.solvers, found, label, differences)
     for solver in solvers[1:] if len(solvers) > 2 else ():  # beyond a pair, each solver's own parity with the baseline
         mine = [r for r in differences if r["solver"] == solver]
@@ -277,13 +314,14 @@ def _summary_row(case: Case, analysis: SubcaseAnalysis, runs: pd.DataFrame, diff
 
 def _parity(analysis: SubcaseAnalysis, baseline: str, solvers: Sequence[str], found: dict, label: str | None,
             differences: list[dict]) -> str:
-    """Parity of ``solvers`` with the baseline: every comparison passes and each has the followed mode."""
+    """Parity of ``solvers`` with the baseline: every comparison passes or is explained (by the modal truncation)
+    and each has the followed mode."""
     present = [s for s in solvers if s in analysis.solvers]
     if analysis.baseline != baseline or len(present) < 2:
         return NOT_APPLICABLE
     if label and any(found[s].status == NOT_FOUND for s in present):
         return FAIL  # the solvers ran, but one of them has no mode by the name the paper follows
-    return FAIL if any(r["verdict"] == FAIL for r in differences) else PASS
+    return FAIL if any(r["verdict"] == FAIL and not r[EXPLAINED_BY] for r in differences) else PASS
 
 
 def write_outputs(comparison: Comparison, out_dir: Path) -> None:

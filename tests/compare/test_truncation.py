@@ -1,0 +1,86 @@
+"""compare.truncation: a failing modal/FE difference counts as truncation-explained only when the refined modal
+run comes at least 40 % closer to the FE root (or flutter speed)."""
+
+import math
+
+import pandas as pd
+import pytest
+
+from cases import resolve
+from compare.truncation import TRUNCATION_SHRINK, applies, explained, refined_modal, root
+
+
+def _pair(speed_kt, modal, fem, mode="lag_regressive"):
+    """Frequency and damping rows of one mode at one speed, modal the baseline: (Hz, % critical) each."""
+    ids = {"solver": "fem", "baseline": "modal", "mode_label": mode, "speed_kt": speed_kt}
+    return [{**ids, "quantity": "frequency", "modal": modal[0], "fem": fem[0], "difference": fem[0] - modal[0]},
+            {**ids, "quantity": "damping", "modal": modal[1], "fem": fem[1], "difference": fem[1] - modal[1]}]
+
+
+def _eigen(speed_kt, *roots):
+    return pd.DataFrame({"speed_kt": speed_kt, "real_per_s": [r.real for r in roots],
+                         "imag_rad_per_s": [r.imag for r in roots]})
+
+
+def test_root_is_the_eigenvalue_of_a_damped_frequency_and_damping_ratio():
+    r = root(2.0, 60.0)             # zeta 0.6: real = -zeta |lambda|, imag = 2 pi f
+    assert r.imag == pytest.approx(4 * math.pi) and -r.real / abs(r) == pytest.approx(0.6, rel=1e-12)
+    assert root(2.0, 100.0).real == -math.inf
+
+
+def test_a_damping_difference_is_explained_when_the_refined_root_comes_closer_by_the_shrink_factor():
+    rows = _pair(200.0, modal=(3.0, 56.7), fem=(3.0, 56.4))
+    fem, modal = root(3.0, 56.4), root(3.0, 56.7)
+    distance = abs(modal - fem)
+    closer = fem + 0.5 * (modal - fem)            # refined halfway: 0.5 <= 0.6
+    not_enough = fem + 0.7 * (modal - fem)        # refined only 30 % closer
+    failing = [rows[1]]
+    assert explained(failing, rows, _eigen(200.0, closer, 10j), []) == [True]
+    assert explained(failing, rows, _eigen(200.0, not_enough, 10j), []) == [False]
+    assert abs(not_enough - fem) > TRUNCATION_SHRINK * distance
+    assert explained(failing, rows, _eigen(190.0, closer), []) == [False]      # no refined root at that speed
+
+
+def test_a_flutter_speed_difference_is_explained_by_the_refined_flutter_speed_of_the_same_mode():
+    row = {"solver": "fem", "baseline": "modal", "mode_label": "wing_beam", "speed_kt": math.nan,
+           "quantity": "flutter_speed", "modal": 196.29, "fem": 194.23, "difference": -2.06}
+    refined = [{**row, "difference": -1.2}]                 # 0.58 of the original
+    assert explained([row], [row], pd.DataFrame(), refined) == [True]
+    assert explained([row], [row], pd.DataFrame(), [{**row, "difference": -1.5}]) == [False]
+    assert explained([row], [row], pd.DataFrame(), [{**row, "mode_label": "pylon_yaw"}]) == [False]
+
+
+def test_the_rule_applies_to_the_modal_fem_pair_on_elastic_blades_only():
+    elastic, rigid = resolve("fig07_elastic_rotor")[0], resolve("fig06_rigid_rotor_wing")[0]
+    pair = {"solver": "fem", "baseline": "modal"}
+    assert applies(elastic, pair) and applies(elastic, {"solver": "modal", "baseline": "fem"})
+    assert not applies(rigid, pair) and not applies(elastic, {"solver": "perturbed", "baseline": "modal"})
+
+
+def test_the_refined_sub_case_changes_only_solver_modals_discretization():
+    unsteady = resolve("fig09_unsteady_aero")[0]
+    refined = refined_modal(unsteady)
+    assert (refined.numerics.modal.flap_modes, refined.numerics.modal.lag_modes,
+            refined.numerics.modal.torsion_modes, refined.numerics.modal.aero_states) == (8, 6, 5, 6)
+    assert refined.model == unsteady.model and refined.numerics.fem == unsteady.numerics.fem
+    quasi_steady = refined_modal(resolve("fig07_elastic_rotor")[0])
+    assert quasi_steady.numerics.modal.aero_states == resolve("fig07_elastic_rotor")[0].numerics.modal.aero_states
+
+
+def test_report_reads_the_refined_runs_its_directory_holds_and_names_the_missing_ones(tmp_path, capsys):
+    from cases.results import write_table
+    from compare.commands import REFINED_TABLE, _stored_refined
+    from compare.outputs import Staging
+
+    elastic = resolve("fig07_elastic_rotor")[0]
+    other = resolve("fig09_unsteady_aero")[0]
+    stored = _eigen(170.0, root(3.0, 50.0)).assign(subcase_id=elastic.id, solver="modal")
+    write_table(stored, tmp_path, REFINED_TABLE)
+    staging = Staging(tmp_path / "out", force=False, command="report")
+    try:
+        rows = _stored_refined(tmp_path, staging)([elastic, other])
+        assert rows.equals(stored) and (staging.path / f"{REFINED_TABLE}.parquet").is_file()   # kept in the output
+    finally:
+        staging.discard()
+    note = capsys.readouterr().err
+    assert "no refined solver_modal run of 1 sub-cases" in note and other.id in note and elastic.id not in note
