@@ -17,7 +17,8 @@ from cases.catalog import case_path, resolve, verification_case_paths
 from cases.loader import Case, SubCase
 from cases.results import VERSION
 
-from .commands import UsageError, add_engine_commands
+from .command_support import UsageError
+from .commands import add_engine_commands
 from .nastran_command import add_nastran_command
 from .plugin_commands import add_plugin_commands
 from .runner import Interrupted

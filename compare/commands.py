@@ -11,98 +11,29 @@ from __future__ import annotations
 import argparse
 import math
 import sys
-from collections.abc import Iterator
-from concurrent.futures import Executor
-from contextlib import contextmanager
 from pathlib import Path
 
-from cases.catalog import paper_case_paths, resolve
 from cases.loader import SubCase
 from cases.results import write_table
 
-from .cache import CacheDirError, ResultCache, default_cache_dir
+from .command_support import (
+    DEFAULT_SOLVERS,
+    UsageError,
+    cache_for,
+    computation_status,
+    execution_options,
+    executor_for,
+    publish,
+    select,
+    solver_names,
+    staging_for,
+)
 from .imported import TableImportError, imported_outcomes
-from .outputs import OutputError, Staging
-from .runner import FAILED, HAS_RESULTS, PARTIAL, SKIPPED, Outcome, plan, run
+from .outputs import Staging
+from .runner import FAILED, HAS_RESULTS, PARTIAL, Outcome, plan, run
 from .solvers import SolverNotFound
 from .store import outcome_tables, provenance, read_run, status_counts, write_run
 from .tolerances import Tolerances
-
-DEFAULT_SOLVERS = ("modal", "fem")
-"""What `run` and `compare` run without --solver(s): the project's own pair."""
-
-DASK_CONNECT_TIMEOUT_S = 10.0
-"""How long --dask-scheduler waits for the scheduler to answer before the run is refused (distributed's own
-default is 30 s); a scheduler on a reachable host answers in well under a second."""
-
-
-class UsageError(Exception):
-    """Bad command-line input (exit status 2): a one-line message naming the option or value and what was
-    expected."""
-
-
-def select(names: list[str], everything: bool) -> list[SubCase]:
-    """Sub-cases named on the command line (CASE or CASE[param=value]), or every paper sub-case; no repeats.
-
-    A case's id is its file name, so two different files with one name (a/same.toml and b/same.toml, or a user
-    file named like a paper case) would give one id to two models: refused, naming both."""
-    names = [p.stem for p in paper_case_paths()] if everything else names
-    if not names:
-        raise UsageError("name at least one case (e.g. fig03_single_load_path), or give --all")
-    chosen: dict[str, SubCase] = {}
-    files: dict[str, Path] = {}
-    for name in names:
-        for sub in resolve(name):
-            first = files.setdefault(sub.case_id, sub.path)
-            if first != sub.path:
-                raise UsageError(f"{first} and {sub.path} both have the case id '{sub.case_id}' (a case's id is its "
-                                 "file name); rename one of them")
-            chosen.setdefault(sub.id, sub)
-    return list(chosen.values())
-
-
-@contextmanager
-def _executor(args: argparse.Namespace) -> Iterator[Executor | None]:
-    """A Dask cluster's executor for --dask-scheduler (the client closed afterwards), else None (local default)."""
-    if not args.dask_scheduler:
-        yield None
-        return
-    try:
-        from distributed import Client
-    except ImportError:
-        raise UsageError("--dask-scheduler needs the dask extra: pip install 'whirlpair[dask]'") from None
-    try:
-        client = Client(args.dask_scheduler, timeout=DASK_CONNECT_TIMEOUT_S)
-    except (OSError, TimeoutError, ValueError, TypeError) as exc:
-        raise UsageError(f"--dask-scheduler {args.dask_scheduler}: no scheduler answered within "
-                         f"{DASK_CONNECT_TIMEOUT_S:g} s ({type(exc).__name__}); expected the address of a running "
-                         "Dask scheduler, e.g. tcp://127.0.0.1:8786") from None
-    with client:
-        yield client.get_executor()
-
-
-def _cache(args: argparse.Namespace) -> ResultCache:
-    cache = ResultCache(None if args.no_cache else args.cache_dir)
-    try:
-        cache.check()
-    except CacheDirError as exc:
-        raise UsageError(f"--cache-dir {exc}") from None
-    return cache
-
-
-def _staging(args: argparse.Namespace, command: str, out: Path, replaces_itself: bool = False) -> Staging:
-    try:
-        return Staging(out, force=getattr(args, "force", False), command=command, replaces_itself=replaces_itself)
-    except OutputError as exc:
-        raise UsageError(str(exc)) from None
-
-
-def solver_names(text: str) -> list[str]:
-    """argparse type of --solver(s): 'both' (modal,fem) or comma-separated solver names, each once."""
-    names = list(DEFAULT_SOLVERS) if text == "both" else [n.strip() for n in text.split(",") if n.strip()]
-    if not names or len(set(names)) != len(names):
-        raise argparse.ArgumentTypeError(f"expected solver names separated by commas, each once, found {text!r}")
-    return names
 
 
 def _imported(args: argparse.Namespace, subcases: list[SubCase]) -> list[tuple[str, list[Outcome]]]:
@@ -122,8 +53,8 @@ def _run(args: argparse.Namespace, subcases: list[SubCase], solvers: list[str], 
         tasks = plan(subcases, solvers)
     except SolverNotFound as exc:
         raise UsageError(str(exc)) from None
-    cache = _cache(args)
-    with _executor(args) as executor:
+    cache = cache_for(args)
+    with executor_for(args) as executor:
         outcomes = run(tasks, executor=executor, workers=args.workers, cache=cache)
     outcomes += [o for _, more in imported for o in more]
     tables = outcome_tables(outcomes, {s.id: s for s in subcases})
@@ -133,27 +64,6 @@ def _run(args: argparse.Namespace, subcases: list[SubCase], solvers: list[str], 
         print(f"{o.subcase_id:<60} {o.solver:<6} {state}")
     print(f"runs: {status_counts(tables.runs)}")
     return outcomes
-
-
-def _computation_status(outcomes: list[Outcome]) -> int:
-    """1 (with a line on stderr) when a run failed or dropped airspeeds, or when nothing at all was computed."""
-    broken = [o for o in outcomes if o.status in (FAILED, PARTIAL)]
-    if broken:
-        print(f"error: {len(broken)} solver runs failed or dropped airspeeds (see runs.csv and dropped.csv)",
-              file=sys.stderr)
-        return 1
-    if not any(o.status in HAS_RESULTS for o in outcomes):
-        skipped = sum(o.status == SKIPPED for o in outcomes)
-        print(f"error: nothing was computed: all {skipped} solver runs were skipped (see runs.csv)", file=sys.stderr)
-        return 1
-    return 0
-
-
-def _publish(staging: Staging, subcase_ids: list[str]) -> None:
-    try:
-        staging.publish(subcase_ids)
-    except OutputError as exc:
-        raise UsageError(str(exc)) from None
 
 
 def _tolerances(args: argparse.Namespace) -> Tolerances:
@@ -176,8 +86,8 @@ def _refined_runs(args: argparse.Namespace, staging: Staging):
         refined = [refined_modal(s) for s in subcases]
         print(f"truncation check: solver_modal's refined basis on {len(refined)} elastic sub-cases with "
               "differences outside tolerance")
-        with _executor(args) as executor:
-            outcomes = run(plan(refined, [MODAL]), executor=executor, workers=args.workers, cache=_cache(args))
+        with executor_for(args) as executor:
+            outcomes = run(plan(refined, [MODAL]), executor=executor, workers=args.workers, cache=cache_for(args))
         for o in outcomes:
             if o.status not in HAS_RESULTS:
                 print(f"warning: refined solver_modal run of {o.subcase_id} {o.status}: {o.reason}; its differences "
@@ -271,7 +181,7 @@ def _compare(args: argparse.Namespace, subcases: list[SubCase], command: str) ->
     imported = _imported(args, subcases)
     solvers = list(dict.fromkeys([*args.solvers, *(name for name, _ in imported)]))
     _check_baseline(args.baseline, solvers)
-    staging = _staging(args, command, args.out)
+    staging = staging_for(args, command, args.out)
     try:
         outcomes = _run(args, subcases, [s for s in args.solvers if s not in dict(imported)], staging, imported)
         sensitivity = None
@@ -281,20 +191,20 @@ def _compare(args: argparse.Namespace, subcases: list[SubCase], command: str) ->
             sensitivity = reproduce_sensitivity(args, subcases, [s for s in args.solvers if s not in dict(imported)])
             outcomes += sensitivity.outcomes
         status = _report(args, read_run(staging.path), staging, solvers, sensitivity, _refined_runs(args, staging))
-        _publish(staging, [s.id for s in subcases])
-        return max(status, _computation_status(outcomes))
+        publish(staging, [s.id for s in subcases])
+        return max(status, computation_status(outcomes))
     finally:
         staging.discard()
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
     subcases = select(args.cases, args.all)
-    staging = _staging(args, "run", args.out)
+    staging = staging_for(args, "run", args.out)
     try:
         outcomes = _run(args, subcases, args.solver, staging)
         _write_tracked(staging, args.solver)
-        _publish(staging, [s.id for s in subcases])
-        return _computation_status(outcomes)
+        publish(staging, [s.id for s in subcases])
+        return computation_status(outcomes)
     finally:
         staging.discard()
 
@@ -324,26 +234,14 @@ def _cmd_report(args: argparse.Namespace) -> int:
         tables = read_run(args.dir)
     except FileNotFoundError as exc:
         raise UsageError(str(exc)) from None
-    staging = _staging(args, "report", args.dir, replaces_itself=True)
+    staging = staging_for(args, "report", args.dir, replaces_itself=True)
     try:
         write_run(staging.path, tables)
         status = _report(args, tables, staging, refine=_stored_refined(args.dir, staging))
-        _publish(staging, list(dict.fromkeys(tables.runs["subcase_id"])))
+        publish(staging, list(dict.fromkeys(tables.runs["subcase_id"])))
         return status
     finally:
         staging.discard()
-
-
-def positive_int(text: str) -> int:
-    """argparse type of --workers: a whole number >= 1 (0 and negatives are refused, not read as 'all CPUs')."""
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a positive whole number, found {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected a positive whole number, found {text!r} "
-                                         "(leave the option out for one worker per CPU)")
-    return value
 
 
 def tolerance(text: str) -> float:
@@ -355,20 +253,6 @@ def tolerance(text: str) -> float:
     if not math.isfinite(value) or value < 0:
         raise argparse.ArgumentTypeError(f"expected a finite number >= 0, found {text!r}")
     return value
-
-
-def _execution_options(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--out", type=Path, required=True, help="output directory for the tables and report.html (new, "
-                   "empty, or an earlier whirlpair output with --force)")
-    p.add_argument("--force", action="store_true", help="replace an --out directory that holds another run's output")
-    p.add_argument("--workers", type=positive_int, default=None,
-                   help="worker processes (default: one per CPU; 1 runs inline)")
-    p.add_argument("--no-cache", action="store_true", help="recompute everything and store nothing")
-    p.add_argument("--cache-dir", type=Path, default=default_cache_dir(),
-                   help="result cache directory (default: $WHIRLPAIR_CACHE_DIR, else $XDG_CACHE_HOME/whirlpair, else "
-                        f"~/.cache/whirlpair; here {default_cache_dir()})")
-    p.add_argument("--dask-scheduler", metavar="ADDRESS", default=None,
-                   help="run the tasks on a Dask cluster (e.g. tcp://127.0.0.1:8786) instead of local processes")
 
 
 def _comparison_options(p: argparse.ArgumentParser) -> None:
@@ -412,13 +296,13 @@ def add_engine_commands(commands) -> None:
     p.add_argument("--all", action="store_true", help="every paper case")
     p.add_argument("--solver", type=solver_names, default=list(DEFAULT_SOLVERS), metavar="NAME[,NAME...]",
                    help="a solver, several separated by commas, or both (modal,fem; the default)")
-    _execution_options(p)
+    execution_options(p)
     p.set_defaults(run=_cmd_run)
     p = commands.add_parser("compare", help="run the solvers, then write every table and report.html")
     p.add_argument("cases", nargs="*", help=case_help)
     p.add_argument("--all", action="store_true", help="every paper case")
     _comparison_options(p)
-    _execution_options(p)
+    execution_options(p)
     _verdict_options(p)
     p.set_defaults(run=_cmd_compare)
     p = commands.add_parser("reproduce", help="compare every paper case the solvers support, then the report")
@@ -427,7 +311,7 @@ def add_engine_commands(commands) -> None:
                         "paper value (costs one more run per alternative and sub-case) and report the range of "
                         "flutter speeds they span; without it the report shows the ranges already cached")
     _comparison_options(p)
-    _execution_options(p)
+    execution_options(p)
     _verdict_options(p)
     p.set_defaults(run=_cmd_reproduce)
     p = commands.add_parser("report", help="remake the tables and report.html of a run directory")

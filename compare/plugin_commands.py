@@ -7,7 +7,7 @@ from pathlib import Path
 
 from cases.results import write_table
 
-from .commands import UsageError, select
+from .command_support import UsageError, select
 from .imported import TableImportError, import_table
 from .solvers import ENTRY_POINT_GROUP, solver_info, solver_modules
 from .tracking import GIVEN_MODE

@@ -19,17 +19,17 @@ from cases.loader import Case, SubCase, load_case
 from cases.results import write_table
 
 from .cache import ResultCache
-from .commands import (
+from .command_support import (
     DEFAULT_SOLVERS,
     UsageError,
-    _cache,
-    _computation_status,
-    _execution_options,
-    _executor,
-    _publish,
-    _staging,
+    cache_for,
+    computation_status,
+    execution_options,
+    executor_for,
+    publish,
     select,
     solver_names,
+    staging_for,
 )
 from .paper import reference_for
 from .runner import Outcome, plan, run
@@ -89,8 +89,8 @@ def reproduce_sensitivity(args: argparse.Namespace, subcases: Sequence[SubCase],
     needed = len(subcases_to_run(found)) * len(solvers)
     if args.sensitivity:
         print(_cost_line(cases, found, solvers))
-    cache = _cache(args)
-    with _executor(args) as executor:
+    cache = cache_for(args)
+    with executor_for(args) as executor:
         outcomes = sensitivity_outcomes(found, solvers, cache, compute=args.sensitivity, executor=executor,
                                         workers=args.workers)
     table = sensitivity_table(found, solvers, {(o.subcase_id, o.solver): o for o in outcomes})
@@ -113,10 +113,10 @@ def _cmd_sensitivity(args: argparse.Namespace) -> int:
     subcases = select(args.cases, False)
     cases, found = case_variants(subcases, records)
     print(_cost_line(cases, found, args.solvers))
-    cache = _cache(args)
-    staging = _staging(args, "sensitivity", args.out)
+    cache = cache_for(args)
+    staging = staging_for(args, "sensitivity", args.out)
     try:
-        with _executor(args) as executor:
+        with executor_for(args) as executor:
             outcomes = sensitivity_outcomes(found, args.solvers, cache, compute=True, executor=executor,
                                             workers=args.workers)
         table = sensitivity_table(found, args.solvers, {(o.subcase_id, o.solver): o for o in outcomes})
@@ -130,8 +130,8 @@ def _cmd_sensitivity(args: argparse.Namespace) -> int:
             print(f"tornado: {args.out / chart.name}" if chart else f"tornado: none for {case.id} (no alternative "
                   "has a flutter-speed change)")
         print(f"table: {args.out / 'sensitivity.csv'}")
-        _publish(staging, [s.id for s in subcases])
-        return _computation_status(outcomes)
+        publish(staging, [s.id for s in subcases])
+        return computation_status(outcomes)
     finally:
         staging.discard()
 
@@ -153,5 +153,5 @@ def add_sensitivity_command(commands) -> None:
                    "or .toml paths")
     p.add_argument("--solvers", type=solver_names, default=list(DEFAULT_SOLVERS), metavar="NAME,NAME,...",
                    help="the installed solvers to run (default modal,fem; `whirlpair solvers` lists them)")
-    _execution_options(p)
+    execution_options(p)
     p.set_defaults(run=_cmd_sensitivity)

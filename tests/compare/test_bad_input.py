@@ -12,7 +12,7 @@ import pandas as pd
 import pytest
 
 from cases import resolve
-from compare import cli, commands
+from compare import cli, command_support
 from compare.cache import default_cache_dir
 from compare.outputs import MARKER, OutputError, Staging
 from compare.runner import FAILED, OK, PARTIAL, SOLVER_MODULES, plan, run
@@ -190,7 +190,7 @@ def test_tolerances_must_be_finite_and_non_negative(tmp_path, capsys, option, va
 
 def test_an_unreachable_dask_scheduler_is_a_one_line_error(tmp_path, capsys, monkeypatch, tripwire):
     pytest.importorskip("distributed", reason="the dask extra is not installed")
-    monkeypatch.setattr(commands, "DASK_CONNECT_TIMEOUT_S", 2.0)  # the default 10 s, shortened for the test
+    monkeypatch.setattr(command_support, "DASK_CONNECT_TIMEOUT_S", 2.0)  # the default 10 s, shortened for the test
     started = time.perf_counter()
     # port 9 (discard) on the loopback: nothing listens there, so nothing answers
     assert _main("run", CASE, "--solver", "modal", "--out", tmp_path / "out", "--no-cache",

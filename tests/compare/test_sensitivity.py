@@ -11,7 +11,7 @@ import pytest
 
 from cases.assumptions import alternatives, load_assumptions
 from cases.catalog import PAPER_DIR
-from compare import cli, commands
+from compare import cli, command_support
 from compare.runner import SOLVER_MODULES
 
 SUBCASE = "fig03_single_load_path[delta3_deg=-15]"
@@ -77,7 +77,7 @@ def test_inflow_none_moves_the_flutter_speed_by_a_small_amount(table):
 
 
 def _fig03_only(monkeypatch):
-    monkeypatch.setattr(commands, "paper_case_paths", lambda: [PAPER_DIR / "fig03_single_load_path.toml"])
+    monkeypatch.setattr(command_support, "paper_case_paths", lambda: [PAPER_DIR / "fig03_single_load_path.toml"])
 
 
 def test_reproduce_shows_the_ranges_already_cached(table, tmp_path, cache_dir, monkeypatch):
