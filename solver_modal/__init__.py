@@ -74,7 +74,7 @@ def analyze_point(model: SystemModel, trim: Trim, names, stability_azimuths: int
     lam, vec = eigen(Mf, Cf, Kf, states)
     aero_roots = np.zeros(0, dtype=complex)
     if states is not None:                 # the states' own roots (heavily damped) are counted, not tabled
-        structural = structural_roots(lam, Mf, Cf, Kf)
+        structural = structural_roots(lam, states[3])
         aero_roots, lam, vec = lam[~structural], lam[structural], vec[:, structural]
     shapes = named_projection(model, lin, names) @ vec
     biggest = shapes[np.argmax(np.abs(shapes), axis=0), np.arange(shapes.shape[1])]

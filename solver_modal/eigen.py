@@ -13,13 +13,17 @@ from .geometry import SystemModel
 from .linearization import BladeLinearization
 
 
-def structural_roots(lam: np.ndarray, M, C, K) -> np.ndarray:
-    """Which of the roots of the system with aerodynamic states are the structure's: the one-to-one assignment
-    (nearest in the complex plane) to the roots of M, C, K alone; the rest are the states' own roots."""
-    own, _ = eigen(M, C, K)
-    rows, cols = linear_sum_assignment(np.abs(own[:, None] - lam[None, :]))
-    keep = np.zeros(lam.size, dtype=bool)
-    keep[cols] = True
+def structural_roots(lam: np.ndarray, state_matrix: np.ndarray) -> np.ndarray:
+    """Which of the roots of the system with aerodynamic states are the structure's: all but those assigned one to
+    one (nearest in the complex plane) to the eigenvalues of the state matrix alone, the lags' own poles, which
+    the structure they are driven by perturbs little. Matching the structure to its quasi-steady roots instead
+    fails where the unsteady aerodynamics move a heavily damped mode far: at delta3 = -45 deg and 30 kt the
+    gimbal regressive root is -8.96 + 11.17i quasi-steady and -22.23 + 19.25i with the states, and the
+    quasi-steady match took two real state roots near -9 for it."""
+    poles = np.linalg.eigvals(state_matrix)
+    rows, cols = linear_sum_assignment(np.abs(poles[:, None] - lam[None, :]))
+    keep = np.ones(lam.size, dtype=bool)
+    keep[cols] = False
     return keep
 
 

@@ -14,6 +14,7 @@ from test_modal_fig07 import FIG7, beam_flutter
 from typical_section import Section, pk_roots, solver_roots, theodorsen
 
 import solver_modal
+from cases import resolve
 from solver_modal.unsteady import LIFT_DEFICIENCY_FITS, deficiency
 
 REDUCED_FREQUENCIES = np.linspace(1e-3, 2.0, 2000)
@@ -196,3 +197,17 @@ def test_fig09_floquet_with_states_equals_constant_coefficients():
     cc = e["real_per_s"].to_numpy() + 1j * e["imag_rad_per_s"].to_numpy()
     fl = e["floquet_real_per_s"].to_numpy() + 1j * e["floquet_imag_rad_per_s"].to_numpy()
     np.testing.assert_allclose(fl, cc, atol=1e-6 * np.max(np.abs(cc)))
+
+
+def test_a_mode_the_aerodynamic_states_move_far_stays_a_structural_root():
+    """The states' own roots are told apart by their own poles (solver_modal.eigen.structural_roots), not by the
+    structure's quasi-steady roots: at delta3 = -45 deg and 30 kt the unsteady aerodynamics move the gimbal
+    regressive root from -8.96 + 11.17i (quasi-steady) to -22.23 + 19.25i, where solver_fem has it too
+    (-22.36 + 19.63i); matching to the quasi-steady roots took two real state roots near -9 instead."""
+    minus45 = next(s for s in resolve("fig16_delta3") if s.member.endswith("-45"))
+    result = solver_modal.analyze(variant(minus45, speeds_kt=(30.0,)))
+    roots = result.eigen["real_per_s"].to_numpy() + 1j * result.eigen["imag_rad_per_s"].to_numpy()
+    assert np.min(np.abs(roots - (-22.23 + 19.25j))) < 0.05
+    assert not np.any((np.abs(roots.imag) < 1e-9) & (np.abs(roots + 9.0) < 1.0))   # no state root tabled there
+    panels = minus45.model.aero.panel_count
+    assert result.trim["aero_state_roots"].iloc[0] == 3 * panels * minus45.numerics.modal.aero_states
