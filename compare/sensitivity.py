@@ -25,7 +25,8 @@ from cases.loader import Case, SubCase
 
 from .analysis import analyze_subcase
 from .cache import ResultCache, cache_key
-from .runner import HAS_RESULTS, SKIPPED, Outcome, Task, for_subcase
+from .flutter import CROSSING
+from .runner import HAS_RESULTS, SKIPPED, Outcome, Task, for_subcase, with_speeds
 from .study import followed_result
 
 BASELINE = "baseline"
@@ -35,7 +36,7 @@ NOT_CACHED = "not_cached"
 """Status of a row whose run is not in the cache (a report that only reads the cache)."""
 
 COLUMNS = ("case_id", "assumption", "alternative", "subcase_id", "member", "solver", "status", "flutter_speed_kt",
-           "baseline_flutter_speed_kt", "change_kt", "reason")
+           "baseline_flutter_speed_kt", "change_kt", "airspeeds", "reason")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -81,6 +82,51 @@ def variants(case: Case, records: Sequence[Assumption], members: Sequence[str] |
     return found
 
 
+WINDOW_SPEEDS = 3
+"""Airspeeds an alternative runs on each side of the interval holding the baseline's crossing (up to 8 of a
+sweep's 18): its flutter speed is found from the same two bracketing airspeeds as over the whole sweep, and a
+crossing that moves to the window's outer intervals or out of it (or a window that starts unstable) is run
+again over the whole sweep (``needs_whole_sweep``). Sensitivity only asks for the flutter speed; the alternative
+sweeps are its whole cost (each elastic solver_fem sweep about 40 s)."""
+
+
+def crossing_window(speeds_kt: Sequence[float], flutter_kt: float) -> tuple[float, ...]:
+    """The sweep's airspeeds from WINDOW_SPEEDS below the interval holding ``flutter_kt`` to WINDOW_SPEEDS above."""
+    k = max(i for i, v in enumerate(speeds_kt) if v <= flutter_kt) if flutter_kt >= speeds_kt[0] else 0
+    return tuple(speeds_kt[max(0, k - WINDOW_SPEEDS): k + 2 + WINDOW_SPEEDS])
+
+
+def windowed(found: Sequence[Variant], solvers: Sequence[str],
+             baseline: dict[tuple[str, str], Outcome]) -> list[Variant]:
+    """The variants with each alternative sub-case cut to the window about its baseline's crossing (every
+    solver's: their union); a sub-case whose baseline has no crossing in some solver keeps its whole sweep."""
+    label_of = {v.case.id: v.case.reference.followed_mode if v.case.reference else None for v in found}
+    cut = []
+    for variant in found:
+        if variant.alternative is None or variant.skipped:
+            cut.append(variant)
+            continue
+        pairs = []
+        for base, run in variant.pairs:
+            states = followed_states(base, label_of[variant.case.id], solvers, baseline).values()
+            speeds = tuple(float(v) for v in run.model.operating.speeds_kt)
+            if all(status == CROSSING for status, _, _ in states):
+                window = [set(crossing_window(speeds, speed)) for _, speed, _ in states]
+                speeds = tuple(v for v in speeds if v in set().union(*window))
+            pairs.append((base, with_speeds(run, speeds)))
+        cut.append(dataclasses.replace(variant, pairs=tuple(pairs)))
+    return cut
+
+
+def needs_whole_sweep(run: SubCase, status: str, flutter_kt: float, whole: SubCase) -> bool:
+    """Whether a windowed alternative run must be repeated over the whole sweep: no crossing inside its window,
+    or one in the window's first or last interval (the window may have cut off the mode's way there)."""
+    speeds = run.model.operating.speeds_kt
+    if tuple(speeds) == tuple(whole.model.operating.speeds_kt):
+        return False
+    return status != CROSSING or not (speeds[1] <= flutter_kt <= speeds[-2])
+
+
 def subcases_to_run(found: Sequence[Variant]) -> list[SubCase]:
     """Every sub-case the variants run, each once."""
     return list({run.id: run for v in found for _, run in v.pairs}.values())
@@ -95,7 +141,7 @@ def cached_outcomes(tasks: Sequence[Task], cache: ResultCache) -> list[Outcome |
     return found
 
 
-def _followed(run: SubCase, label: str | None, solvers: Sequence[str],
+def followed_states(run: SubCase, label: str | None, solvers: Sequence[str],
               outcomes: dict[tuple[str, str], Outcome]) -> dict[str, tuple[str, float, str]]:
     """solver -> (status, flutter speed, reason) of the followed mode in one sub-case."""
     eigen = {s: outcomes[(run.id, s)].result.eigen for s in solvers
@@ -128,18 +174,19 @@ def sensitivity_table(found: Sequence[Variant], solvers: Sequence[str],
             rows.append({"case_id": case.id, "assumption": assumption, "alternative": alternative,
                          "subcase_id": "", "member": "", "solver": "", "status": SKIPPED,
                          "flutter_speed_kt": np.nan, "baseline_flutter_speed_kt": np.nan, "change_kt": np.nan,
-                         "reason": variant.skipped})
+                         "airspeeds": 0, "reason": variant.skipped})
             continue
         label = case.reference.followed_mode if case.reference else None
         for base, run in variant.pairs:
-            for solver, (status, speed, reason) in _followed(run, label, solvers, outcomes).items():
+            for solver, (status, speed, reason) in followed_states(run, label, solvers, outcomes).items():
                 if variant.alternative is None:
                     baseline[(base.id, solver)] = speed
                 reference = baseline.get((base.id, solver), np.nan)
                 rows.append({"case_id": case.id, "assumption": assumption, "alternative": alternative,
                              "subcase_id": base.id, "member": base.member, "solver": solver, "status": status,
                              "flutter_speed_kt": speed, "baseline_flutter_speed_kt": reference,
-                             "change_kt": speed - reference, "reason": reason})
+                             "change_kt": speed - reference, "airspeeds": len(run.model.operating.speeds_kt),
+                             "reason": reason})
     return pd.DataFrame(rows, columns=list(COLUMNS))
 
 

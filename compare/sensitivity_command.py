@@ -9,6 +9,7 @@ failed or dropped airspeeds or nothing was computed, 2 for bad input (before any
 from __future__ import annotations
 
 import argparse
+import dataclasses
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -35,11 +36,15 @@ from .paper import reference_for
 from .runner import Outcome, plan, run
 from .sensitivity import (
     BASELINE,
+    NOT_CACHED,
     Variant,
     cached_outcomes,
+    followed_states,
+    needs_whole_sweep,
     sensitivity_table,
     subcases_to_run,
     variants,
+    windowed,
 )
 from .solvers import SolverNotFound
 
@@ -58,15 +63,47 @@ def case_variants(subcases: Sequence[SubCase], records: Sequence[Assumption]) ->
 
 
 def sensitivity_outcomes(found: Sequence[Variant], solvers: Sequence[str], cache: ResultCache, *, compute: bool,
-                         executor=None, workers: int | None = None) -> list[Outcome]:
-    """The outcomes of every sub-case the variants need: run (cached results reused), or only those cached."""
-    try:
-        tasks = plan(subcases_to_run(found), list(solvers))
-    except SolverNotFound as exc:
-        raise UsageError(str(exc)) from None
-    if compute:
-        return run(tasks, executor=executor, workers=workers, cache=cache)
-    return [o for o in cached_outcomes(tasks, cache) if o is not None]
+                         executor=None, workers: int | None = None) -> tuple[list[Variant], list[Outcome]]:
+    """The variants as run and the outcomes of every sub-case they need: run (cached results reused), or only
+    those cached. The baselines first, then each alternative over the window about its baseline's crossing
+    (compare.sensitivity.windowed), then over the whole sweep where the window does not hold its crossing."""
+    def outcomes_of(subcases: list[SubCase]) -> list[Outcome]:
+        try:
+            tasks = plan(subcases, list(solvers))
+        except SolverNotFound as exc:
+            raise UsageError(str(exc)) from None
+        if compute:
+            return run(tasks, executor=executor, workers=workers, cache=cache)
+        return [o for o in cached_outcomes(tasks, cache) if o is not None]
+
+    baselines = [v for v in found if v.alternative is None]
+    outcomes = outcomes_of(subcases_to_run(baselines))
+    by_run = {(o.subcase_id, o.solver): o for o in outcomes}
+    cut = windowed(found, solvers, by_run)
+    more = outcomes_of(subcases_to_run([v for v in cut if v.alternative is not None]))
+    by_run.update({(o.subcase_id, o.solver): o for o in more})
+    final = [_whole_where_needed(v, whole, solvers, by_run) for v, whole in zip(cut, found, strict=True)]
+    again = [pair for v, c in zip(final, cut, strict=True) for pair, w in zip(v.pairs, c.pairs, strict=True)
+             if pair[1] is not w[1]]
+    rerun = outcomes_of([r for _, r in again]) if again else []
+    for o in rerun:
+        by_run[(o.subcase_id, o.solver)] = o
+    return final, outcomes + [o for o in more if not any(o.subcase_id == r.id for _, r in again)] + rerun
+
+
+def _whole_where_needed(variant: Variant, whole: Variant, solvers: Sequence[str],
+                        by_run: dict[tuple[str, str], Outcome]) -> Variant:
+    """The variant with each windowed sub-case whose crossing the window does not hold back at its whole sweep."""
+    if variant.alternative is None or variant.skipped:
+        return variant
+    label = variant.case.reference.followed_mode if variant.case.reference else None
+    pairs = []
+    for (base, windowed_run), (_, whole_run) in zip(variant.pairs, whole.pairs, strict=True):
+        states = followed_states(windowed_run, label, solvers, by_run).values()
+        redo = any(needs_whole_sweep(windowed_run, status, speed, whole_run) for status, speed, _ in states
+                   if status != NOT_CACHED)
+        pairs.append((base, whole_run if redo else windowed_run))
+    return dataclasses.replace(variant, pairs=tuple(pairs))
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -91,8 +128,8 @@ def reproduce_sensitivity(args: argparse.Namespace, subcases: Sequence[SubCase],
         print(_cost_line(cases, found, solvers))
     cache = cache_for(args)
     with executor_for(args) as executor:
-        outcomes = sensitivity_outcomes(found, solvers, cache, compute=args.sensitivity, executor=executor,
-                                        workers=args.workers)
+        found, outcomes = sensitivity_outcomes(found, solvers, cache, compute=args.sensitivity, executor=executor,
+                                               workers=args.workers)
     table = sensitivity_table(found, solvers, {(o.subcase_id, o.solver): o for o in outcomes})
     if not args.sensitivity:
         print(f"assumption ranges: {len(outcomes)} of {needed} runs are in the cache (--sensitivity computes them)")
@@ -117,8 +154,8 @@ def _cmd_sensitivity(args: argparse.Namespace) -> int:
     staging = staging_for(args, "sensitivity", args.out)
     try:
         with executor_for(args) as executor:
-            outcomes = sensitivity_outcomes(found, args.solvers, cache, compute=True, executor=executor,
-                                            workers=args.workers)
+            found, outcomes = sensitivity_outcomes(found, args.solvers, cache, compute=True, executor=executor,
+                                                   workers=args.workers)
         table = sensitivity_table(found, args.solvers, {(o.subcase_id, o.solver): o for o in outcomes})
         write_table(table, staging.path, "sensitivity")
         from .tornado import tornado_chart  # matplotlib: only when charting

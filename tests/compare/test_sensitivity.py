@@ -179,3 +179,42 @@ def test_both_solvers_implement_every_alternative_alike(tmp_path):
     gap = (ran[("flutter_speed_kt", "fem")] - ran[("flutter_speed_kt", "modal")]).abs()
     assert (gap < 0.05).all(), gap
     assert ((ran[("change_kt", "fem")] - ran[("change_kt", "modal")]).abs() < 0.05).all()
+
+
+def test_an_alternative_over_the_window_about_the_baseline_crossing_has_the_whole_sweeps_flutter_speed():
+    # the alternatives run over up to 8 airspeeds about the baseline's crossing (compare.sensitivity.windowed):
+    # the crossing is interpolated between the same two airspeeds as over the whole sweep; the window's first
+    # trim starts afresh instead of from the airspeed below, so the trims agree to their Newton tolerance (1e-10)
+    # and the flutter speeds to 3.2e-8 kt (measured; 1e-6 kt allowed)
+    from cases import resolve
+    from compare.cache import ResultCache
+    from compare.runner import plan, run
+    from compare.sensitivity import sensitivity_table, subcases_to_run
+    from compare.sensitivity_command import case_variants, sensitivity_outcomes
+
+    _, found = case_variants(resolve(SUBCASE), load_assumptions())
+    final, outcomes = sensitivity_outcomes(found, ["modal"], ResultCache(None), compute=True, workers=1)
+    runs = {r.id: r for _, r in (p for v in final if v.alternative for p in v.pairs)}
+    assert runs and all(len(r.model.operating.speeds_kt) <= 8 for r in runs.values())
+    whole = run(plan(subcases_to_run(found), ["modal"]), workers=1)
+    tables = [sensitivity_table(variants_, ["modal"], {(o.subcase_id, o.solver): o for o in outs})
+              for variants_, outs in ((final, outcomes), (found, whole))]
+    speeds = [t.set_index(["assumption", "alternative"])["flutter_speed_kt"].dropna() for t in tables]
+    assert len(speeds[0]) == len(RAN) and (speeds[0] - speeds[1]).abs().max() < 1e-6
+
+
+def test_a_window_that_does_not_hold_the_crossing_falls_back_to_the_whole_sweep():
+    from cases import resolve
+    from compare.runner import with_speeds
+    from compare.sensitivity import crossing_window, needs_whole_sweep
+
+    whole = resolve(SUBCASE)[0]
+    speeds = tuple(whole.model.operating.speeds_kt)
+    window = crossing_window(speeds, 117.0)
+    assert len(window) == 8 and window[3] <= 117.0 <= window[4]
+    cut = with_speeds(whole, window)
+    assert not needs_whole_sweep(cut, "crossing", 117.0, whole)
+    assert needs_whole_sweep(cut, "crossing", window[0] + 1.0, whole)       # in the first interval
+    assert needs_whole_sweep(cut, "stable_throughout", math.nan, whole)
+    assert needs_whole_sweep(cut, "unstable_at_start", math.nan, whole)
+    assert not needs_whole_sweep(whole, "stable_throughout", math.nan, whole)
