@@ -60,6 +60,14 @@ class SubcaseAnalysis:
         present = tracks.present()[:, t]
         return tracks.speeds_kt[present], tracks.frequency_hz[present, t], tracks.damping_ratio[present, t]
 
+    def pair_series(self, mode: Mode, solver: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(natural frequency in Hz, equivalent damping, overdamped) of one mode in one solver at the speeds of
+        ``series``: the root pair's characteristic polynomial, continuous through critical damping."""
+        tracks, t = self.tracks[solver], mode.track[solver]
+        present = tracks.present()[:, t]
+        return (tracks.natural_frequency_hz[present, t], tracks.equivalent_damping[present, t],
+                tracks.overdamped()[present, t])
+
     def lowest(self, solver: str) -> tuple[str | None, FlutterResult | None]:
         """The mode that goes unstable first in one solver, and its boundary."""
         labels = [m.label for m in self.modes if solver in m.track]
@@ -94,7 +102,7 @@ def analyze_subcase(subcase: SubCase, eigen: dict[str, pd.DataFrame],
     for pair in pairs:
         shapes = np.concatenate([tracks[s].shapes[:, t, :] for s, t in pair.items()])
         frequency = np.concatenate([tracks[s].frequency_hz[:, t] for s, t in pair.items()])
-        characters.append(characterize(shapes, frequency, tuple(coordinates), rotor_speed_hz))
+        characters.append(characterize(shapes, frequency, tuple(coordinates), rotor_speed_hz, len(pair)))
     labels = unique_labels(characters)
     _join_by_label(tracks, labels, pairs, characters)
     modes = sorted((Mode(label=l, track=p, character=c) for l, p, c in zip(labels, pairs, characters)),
@@ -132,12 +140,13 @@ def labelled_eigen(analysis: SubcaseAnalysis, eigen: dict[str, pd.DataFrame]) ->
         table = eigen[solver].reset_index(drop=True).copy()
         label = np.full(len(table), "", dtype=object)
         matched = np.zeros(len(table), dtype=bool)
-        rows = analysis.tracks[solver].row
+        tracks = analysis.tracks[solver]
         for mode in analysis.modes:
             if solver in mode.track:
-                r = rows[:, mode.track[solver]]
-                label[r[r >= 0]] = mode.label
-                matched[r[r >= 0]] = len(mode.track) >= 2
+                t = mode.track[solver]
+                for rows in (tracks.row[:, t], tracks.partner_row[:, t]):   # an overdamped pair: both real roots
+                    label[rows[rows >= 0]] = mode.label
+                    matched[rows[rows >= 0]] = len(mode.track) >= 2
         table.insert(table.columns.get_loc("root") + 1, "mode_label", label)
         table.insert(table.columns.get_loc("mode_label") + 1, "matched", matched)
         parts.append(table)
@@ -167,8 +176,7 @@ def _differences_to_baseline(analysis: SubcaseAnalysis, base: str, solver: str, 
     for mode in analysis.modes:
         if base not in mode.track or solver not in mode.track:
             continue
-        speeds, fb, db, fs, ds = _common_speeds(analysis.series(mode, base), analysis.series(mode, solver),
-                                                interpolate=solver in analysis.given_labels)
+        speeds, fb, db, fs, ds, note = _compared_values(analysis, mode, base, solver)
         f_pass = frequency_within(fb, fs, tolerances)
         d_pass = damping_within(db, ds, tolerances)
         mean_hz = 0.5 * (fb + fs)
@@ -176,7 +184,7 @@ def _differences_to_baseline(analysis: SubcaseAnalysis, base: str, solver: str, 
             percent = np.where(mean_hz > 0, 100.0 * (fs - fb) / mean_hz, np.nan)
         f_tol = np.maximum(tolerances.frequency_fraction * mean_hz, tolerances.frequency_hz)
         for k, v in enumerate(speeds):
-            at = {**ids, "mode_label": mode.label, "speed_kt": float(v)}
+            at = {**ids, "mode_label": mode.label, "speed_kt": float(v), "note": note[k]}
             rows.append({**at, "quantity": "frequency", "unit": "Hz", base: fb[k], solver: fs[k],
                          "difference": fs[k] - fb[k], "difference_percent": percent[k],
                          "tolerance": f_tol[k], "verdict": verdict(bool(f_pass[k]))})
@@ -186,11 +194,40 @@ def _differences_to_baseline(analysis: SubcaseAnalysis, base: str, solver: str, 
                          "verdict": verdict(bool(d_pass[k]))})
         mine, theirs = analysis.flutter[(mode.label, base)], analysis.flutter[(mode.label, solver)]
         difference, agree = flutter_speeds_agree(mine, theirs, tolerances)
-        rows.append({**ids, "mode_label": mode.label, "speed_kt": np.nan, "quantity": "flutter_speed", "unit": "kt",
-                     base: mine.flutter_speed_kt, solver: theirs.flutter_speed_kt, "difference": difference,
-                     "difference_percent": np.nan, "tolerance": tolerances.flutter_speed_kt,
+        rows.append({**ids, "mode_label": mode.label, "speed_kt": np.nan, "note": "", "quantity": "flutter_speed",
+                     "unit": "kt", base: mine.flutter_speed_kt, solver: theirs.flutter_speed_kt,
+                     "difference": difference, "difference_percent": np.nan, "tolerance": tolerances.flutter_speed_kt,
                      "verdict": verdict(agree), f"{base}_status": mine.status, f"{solver}_status": theirs.status})
     return rows
+
+
+CROSSED_CRITICAL = "crossed_critical_damping"
+"""Note of a comparison where one solver's mode is an overdamped pair (two real roots) and the other's oscillates:
+compared as natural frequency and equivalent damping of the root pair (above 100 % for the real pair)."""
+OVERDAMPED = "overdamped"
+"""Note of a comparison where both solvers' modes are overdamped pairs (compared likewise)."""
+
+
+def _compared_values(analysis: SubcaseAnalysis, mode: Mode, base: str, solver: str) -> tuple[np.ndarray, ...]:
+    """(speeds, baseline frequency and damping, other's, note) at the speeds both have the mode. Damped frequency and
+    damping ratio, except where either solver's mode is an overdamped pair: there the damped frequency is 0 and
+    says nothing, so both sides give the natural frequency and equivalent damping of their root pair (the
+    characteristic polynomial s^2 + 2 zeta omega s + omega^2, whose coefficients move smoothly through critical
+    damping), and the note says so."""
+    interpolate = solver in analysis.given_labels
+    speeds, fb, db, fs, ds = _common_speeds(analysis.series(mode, base), analysis.series(mode, solver), interpolate)
+    note = np.full(speeds.shape, "", dtype=object)
+    if interpolate:   # named-mode curves are oscillating roots (the import refuses damping at or beyond critical)
+        return speeds, fb, db, fs, ds, note
+    vb, vs = analysis.series(mode, base)[0], analysis.series(mode, solver)[0]
+    ib, js = np.searchsorted(vb, speeds), np.searchsorted(vs, speeds)
+    (nb, eb, ob), (ns, es, os_) = analysis.pair_series(mode, base), analysis.pair_series(mode, solver)
+    either, both = ob[ib] | os_[js], ob[ib] & os_[js]
+    note[either] = CROSSED_CRITICAL
+    note[both] = OVERDAMPED
+    fb, db = np.where(either, nb[ib], fb), np.where(either, eb[ib], db)
+    fs, ds = np.where(either, ns[js], fs), np.where(either, es[js], ds)
+    return speeds, fb, db, fs, ds, note
 
 
 def _common_speeds(baseline: tuple, other: tuple, interpolate: bool) -> tuple[np.ndarray, ...]:

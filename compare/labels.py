@@ -48,6 +48,8 @@ class ModeCharacter:
     participation_by_coordinate: dict[str, float]
     mean_frequency_hz: float = float("nan")
     airframe: bool = False
+    solver_count: int = 1
+    """How many solvers have the mode: a mode they share carries a name before one only one of them has."""
 
     @property
     def label(self) -> str:
@@ -107,8 +109,9 @@ def whirl_branch(shapes: np.ndarray, frequency_hz: np.ndarray, cosine: int, sine
 
 
 def characterize(shapes: np.ndarray, frequency_hz: np.ndarray, coordinates: tuple[str, ...],
-                 rotor_speed_hz: float) -> ModeCharacter:
-    """The dominant family of one mode from its (speed, coordinate) shapes and frequencies."""
+                 rotor_speed_hz: float, solver_count: int = 1) -> ModeCharacter:
+    """The dominant family of one mode from its (speed, coordinate) shapes and frequencies (of every solver that has
+    it, ``solver_count``)."""
     share = participation(shapes)
     families: dict[str, float] = defaultdict(float)
     members: dict[str, list[int]] = defaultdict(list)
@@ -138,12 +141,14 @@ def characterize(shapes: np.ndarray, frequency_hz: np.ndarray, coordinates: tupl
     return ModeCharacter(family=family, participation=float(families[family]), whirl=whirl,
                          participation_by_coordinate={c: float(s) for c, s in zip(coordinates, share)},
                          mean_frequency_hz=float(np.mean(frequency_hz[valid])) if valid.any() else float("nan"),
-                         airframe=airframe)
+                         airframe=airframe, solver_count=solver_count)
 
 
 def unique_labels(characters: list[ModeCharacter]) -> list[str]:
-    """One label per mode; modes sharing a label are numbered _2, _3, ...: an airframe mode's label goes to its
-    purest carrier (decreasing participation), blade modes count up from the lowest frequency (the first,
+    """One label per mode; modes sharing a label are numbered _2, _3, ...: modes more solvers have come first (a
+    root only one solver tables, like solver_modal's 1/rev aerodynamic-state roots where it lost a structural
+    root on Fig. 16, must not take the name of the mode both solvers have); then an airframe mode's label goes to
+    its purest carrier (decreasing participation), blade modes count up from the lowest frequency (the first,
     second, ... elastic mode of that motion), oscillating modes before real roots: a non-oscillating root
     (0 Hz, heavily damped) whose largest share is the lag collective must not take 'lag_collective' from the
     blade's lag mode (it did on the soft-inplane Fig. 13 members, where such roots carry lag_0)."""
@@ -153,9 +158,10 @@ def unique_labels(characters: list[ModeCharacter]) -> list[str]:
     labels = [""] * len(characters)
     for label, indices in by_label.items():
         if characters[indices[0]].airframe:
-            ranked = sorted(indices, key=lambda i: -characters[i].participation)
+            ranked = sorted(indices, key=lambda i: (-characters[i].solver_count, -characters[i].participation))
         else:
-            ranked = sorted(indices, key=lambda i: (not characters[i].mean_frequency_hz > 0.0,
+            ranked = sorted(indices, key=lambda i: (-characters[i].solver_count,
+                                                    not characters[i].mean_frequency_hz > 0.0,
                                                     np.nan_to_num(characters[i].mean_frequency_hz, nan=np.inf),
                                                     -characters[i].participation))
         for rank, i in enumerate(ranked):

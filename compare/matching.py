@@ -3,13 +3,14 @@ speeds, one-to-one."""
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
 from .coordinates import mac
-from .tracking import ModeTracks, TrackingSettings, assignment_cost
+from .tracking import Cells, ModeTracks, TrackingSettings, assignment_cost, frequency_distance
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -19,34 +20,50 @@ class MatchSettings(TrackingSettings):
     min_mac: float = 0.5
     """Two modes are one only if their shapes correlate: the FE solver's dense spectrum of modes that barely
     touch the named coordinates (MAC near 0) must not pair on frequency alone."""
+    max_frequency_distance: float = 0.2
+    """Two modes are one only if their frequencies agree this well on average (relative; natural frequencies where
+    either mode is an overdamped pair): shapes alone must not pair a mode with another solver's root at twice its
+    frequency. Measured on Figs. 7, 13, 16 and 17: true pairs 0.037 at most (Fig. 7's 94 %-damped regressive
+    gimbal), the 1/rev aerodynamic-state roots solver_modal tables in place of its regressive gimbal at Fig. 16,
+    -45 deg, against solver_fem's gimbal 0.51."""
+
+
+def _cells(tracks: ModeTracks, k: int) -> Cells:
+    """The tracks' cells at speed index k (absent ones zero, masked by the caller)."""
+    return Cells(shapes=np.nan_to_num(tracks.shapes[k]), frequency_hz=np.nan_to_num(tracks.frequency_hz[k]),
+                 natural_hz=np.nan_to_num(tracks.natural_frequency_hz[k]), pair=tracks.overdamped()[k])
 
 
 def match_cost(a: ModeTracks, b: ModeTracks,
-               settings: MatchSettings = MatchSettings()) -> tuple[np.ndarray, np.ndarray]:
-    """(modes of a) x (modes of b) mean cost and mean MAC over the speeds where both have a root; inf / 0 without."""
+               settings: MatchSettings = MatchSettings()) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(modes of a) x (modes of b) mean cost, mean MAC and mean relative frequency distance over the speeds where
+    both have a root; inf / 0 / inf without."""
     _, ia, ib = np.intersect1d(a.speeds_kt, b.speeds_kt, return_indices=True)
     total = np.zeros((a.mode_count, b.mode_count))
     correlation = np.zeros_like(total)
+    distance = np.zeros_like(total)
     count = np.zeros_like(total)
+    unbounded = dataclasses.replace(settings, min_mac=0.0)  # the floor applies to the mean MAC, not per speed
     for ka, kb in zip(ia, ib):
         both = a.present()[ka][:, None] & b.present()[kb][None, :]
-        shapes_a, shapes_b = np.nan_to_num(a.shapes[ka]), np.nan_to_num(b.shapes[kb])
-        cost = assignment_cost(shapes_a, np.nan_to_num(a.frequency_hz[ka]), shapes_b,
-                               np.nan_to_num(b.frequency_hz[kb]), settings)
-        total += np.where(both, cost, 0.0)
-        correlation += np.where(both, mac(shapes_a, shapes_b), 0.0)
+        cells_a, cells_b = _cells(a, ka), _cells(b, kb)
+        total += np.where(both, assignment_cost(cells_a, cells_b, unbounded), 0.0)
+        correlation += np.where(both, mac(cells_a.shapes, cells_b.shapes), 0.0)
+        distance += np.where(both, frequency_distance(cells_a, cells_b, settings), 0.0)
         count += both
     with np.errstate(invalid="ignore", divide="ignore"):
-        return (np.where(count > 0, total / np.maximum(count, 1), np.inf),
-                np.where(count > 0, correlation / np.maximum(count, 1), 0.0))
+        mean = lambda x, empty: np.where(count > 0, x / np.maximum(count, 1), empty)  # noqa: E731
+        return mean(total, np.inf), mean(correlation, 0.0), mean(distance, np.inf)
 
 
 def match_modes(a: ModeTracks, b: ModeTracks, settings: MatchSettings = MatchSettings()) -> list[tuple[int, int]]:
-    """One-to-one pairs (mode of a, mode of b) with cost at most settings.max_cost and mean MAC at least min_mac."""
-    cost, correlation = match_cost(a, b, settings)
+    """One-to-one pairs (mode of a, mode of b) with cost at most settings.max_cost, mean MAC at least min_mac and mean
+    frequency distance at most max_frequency_distance."""
+    cost, correlation, distance = match_cost(a, b, settings)
     if cost.size == 0:
         return []
-    acceptable = np.isfinite(cost) & (cost <= settings.max_cost) & (correlation >= settings.min_mac)
+    acceptable = np.isfinite(cost) & (cost <= settings.max_cost) & (correlation >= settings.min_mac) \
+        & (distance <= settings.max_frequency_distance)
     # linear_sum_assignment refuses inf; unacceptable pairs get a cost no acceptable set of pairs can reach
     rows, cols = linear_sum_assignment(np.where(acceptable, cost, 1e9))
     return [(int(i), int(j)) for i, j in zip(rows, cols) if acceptable[i, j]]
