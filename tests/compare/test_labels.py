@@ -1,5 +1,7 @@
 """Mode labels from dominant coordinates, whirl branches from the cyclic phase, and unique numbering."""
 
+import dataclasses
+
 import numpy as np
 
 from compare.labels import characterize, coordinate_family, unique_labels
@@ -74,3 +76,12 @@ def test_blade_modes_numbered_from_the_lowest_frequency():
     first = _character({"lag_1c": 1.0, "lag_1s": 1j, "wing_beam": 0.8}, 3.0)     # coupled: lower participation
     second = _character({"lag_1c": 1.0, "lag_1s": 1j}, 0.8 * 26 * ROTOR_HZ)
     assert unique_labels([second, first]) == ["lag_regressive_2", "lag_regressive"]
+
+
+def test_a_mode_both_solvers_have_takes_the_name_before_a_root_only_one_has():
+    # Fig. 16 at -45 deg: solver_modal's 1/rev aerodynamic-state roots look like a gimbal progressive whirl
+    # below the real one; numbering by frequency alone gave the matched mode 'gimbal_progressive_4'
+    lone = _character({"gimbal_1c": 1.0, "gimbal_1s": -1j, "wing_beam": 0.3}, 1.1 * ROTOR_HZ)
+    shared = dataclasses.replace(_character({"gimbal_1c": 1.0, "gimbal_1s": -1j}, 1.5 * ROTOR_HZ), solver_count=2)
+    assert lone.label == shared.label == "gimbal_progressive"
+    assert unique_labels([lone, shared]) == ["gimbal_progressive_2", "gimbal_progressive"]

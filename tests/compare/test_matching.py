@@ -80,3 +80,20 @@ def test_a_mode_with_no_named_motion_is_unnamed(pylon_subcase, make_eigen, mode_
     internal = mode_factory(lambda v: 90.0, lambda v: 0.01, lambda v: {})
     analysis = analyze_subcase(pylon_subcase, {"modal": make_eigen(pylon_subcase, [internal], SPEEDS)})
     assert [m.label for m in analysis.modes] == ["unnamed"]
+
+
+def test_a_root_at_twice_the_frequency_is_not_paired_on_shape(pylon_subcase, make_eigen, mode_factory):
+    # Fig. 16 at -45 deg: solver_modal lacks its heavily damped regressive gimbal and tables a root of similar
+    # shape at twice its frequency (relative distance 0.5): shapes alone paired them and gave it the name
+    pylon = mode_factory(lambda v: 6.0, lambda v: 0.03, lambda v: {"pylon_pitch": 1.0})
+    gimbal = mode_factory(lambda v: 0.4 * ROTOR_HZ, lambda v: 0.8, lambda v: {"gimbal_1c": 1.0, "gimbal_1s": 1j})
+    double = mode_factory(lambda v: 0.8 * ROTOR_HZ, lambda v: 0.15, lambda v: {"gimbal_1c": 1.0, "gimbal_1s": 1j,
+                                                                                 "pylon_pitch": 0.1})
+    modal = make_eigen(pylon_subcase, [pylon, double], SPEEDS, "modal")
+    fem = make_eigen(pylon_subcase, [pylon, gimbal], SPEEDS, "fem")
+    analysis = analyze_subcase(pylon_subcase, {"modal": modal, "fem": fem})
+    tracks = {m.label: m.track for m in analysis.modes}
+    assert tracks["pylon_pitch"].keys() == {"modal", "fem"}
+    assert all(len(t) == 1 for label, t in tracks.items() if label != "pylon_pitch"), tracks
+    gimbal_fem = [label for label, t in tracks.items() if "fem" in t and label != "pylon_pitch"]
+    assert gimbal_fem == ["gimbal_regressive"]

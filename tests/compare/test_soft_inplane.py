@@ -91,3 +91,29 @@ def test_a_real_root_does_not_take_the_blade_modes_plain_label():
     second = ModeCharacter(family="lag_collective", participation=0.5, whirl=None, participation_by_coordinate={},
                            mean_frequency_hz=60.0)
     assert unique_labels([second, real, mode]) == ["lag_collective_2", "lag_collective_3", "lag_collective"]
+
+
+def test_a_lag_passing_below_one_per_rev_within_a_sweep_stays_one_regressive_track(soft, mode_factory, make_eigen):
+    # nu falls from 1.037 to 0.911/rev over the speeds: the regressive lag's fixed-frame frequency |nu - 1|/rev goes
+    # 0.46 Hz -> 0.06 Hz -> up again, and past 1/rev the table holds the conjugate root, whose shape whirls the
+    # other way (MAC about 0 with the shape before): a track that did not expect the reflection broke there
+    rev_hz = soft.model.operating.rotor_speed_rpm / 60.0
+    nu = lambda v: 1.1 - 0.0021 * v
+    sigma = 0.3                                     # 1/s: the lag's decay rate, so damping rises near 0 Hz
+    speeds = [30.0, 40.0, 50.0, 60.0, 70.0, 80.0, 90.0]
+
+    def frequency(v):
+        return cyclic_lag(nu(v), +1)[0] * rev_hz
+
+    def shape(v):
+        _, a_c, a_s = cyclic_lag(nu(v), +1)
+        return {"lag_1c": a_c, "lag_1s": a_s, "lag_mid_1c": 0.45 * a_c, "lag_mid_1s": 0.45 * a_s, "wing_beam": 0.02}
+
+    lag = mode_factory(frequency_hz=frequency, shape=shape,
+                       damping_ratio=lambda v: sigma / math.hypot(sigma, 2 * math.pi * frequency(v)))
+    wing = mode_factory(lambda v: 3.3, lambda v: 0.01, lambda v: {"wing_beam": 1.0, "lag_1c": 0.05})
+    analysis = analyze_subcase(soft, {"modal": make_eigen(soft, [lag, wing], speeds)})
+    assert sorted(m.label for m in analysis.modes) == ["lag_regressive", "wing_beam"]
+    _, tracked_hz, _ = analysis.series(analysis.mode("lag_regressive"), "modal")
+    # the track is the lag at every speed (1e-9 Hz: round-off of the eigen round trip)
+    np.testing.assert_allclose(tracked_hz, [frequency(v) for v in speeds], atol=1e-9)

@@ -76,3 +76,28 @@ def test_a_root_that_appears_starts_its_own_track(pylon_subcase, make_eigen, mod
     assert tracks.mode_count == 2
     counts = sorted(tracks.present().sum(axis=0))
     assert counts == [int(np.sum(SPEEDS >= 70)), SPEEDS.size]
+
+
+def test_a_vanished_mode_is_not_continued_by_an_unrelated_root(pylon_subcase, make_eigen, mode_factory):
+    # Fig. 17 at 890.4 RPM: solver_modal's flap collective root is missing from 180 kt on and a 1/rev root of
+    # another shape (MAC 0.02) sits 16 % below it; the old cost (1 - MAC) + jump = 1.14 let it continue the track
+    flap = mode_factory(lambda v: 18.3 + 0.004 * v, lambda v: 0.2, lambda v: {"flap_0": 10.0, "lag_0": 5.0})
+    other = mode_factory(lambda v: 16.0, lambda v: 0.15, lambda v: {"pylon_pitch": 1.0, "gimbal_1s": 0.3j})
+    eigen = make_eigen(pylon_subcase, [flap, other], SPEEDS)
+    flap_hz = eigen["frequency_hz"] > 17.0
+    eigen = eigen[(flap_hz & (eigen["speed_kt"] < 120)) | (~flap_hz & (eigen["speed_kt"] >= 120))]
+    tracks = _tracks(pylon_subcase, eigen)
+    assert tracks.mode_count == 2
+    assert sorted(tracks.present().sum(axis=0)) == [int(np.sum(SPEEDS >= 120)), int(np.sum(SPEEDS < 120))]
+
+
+def test_two_modes_nearly_crossing_keep_their_shapes(pylon_subcase, make_eigen, mode_factory):
+    # a rising and a falling mode pass within 0.1 Hz (0.5 %) of each other at 90 kt without coupling: the tracks
+    # must keep their shapes through the near-crossing, though extrapolated frequencies cannot tell them apart
+    a = mode_factory(lambda v: 19.0 - 0.02 * (v - 90) + 0.05, lambda v: 0.2, lambda v: {"flap_0": 10.0})
+    b = mode_factory(lambda v: 19.0 + 0.02 * (v - 90) - 0.05, lambda v: 0.03, lambda v: {"pylon_pitch": 1.0})
+    tracks = _tracks(pylon_subcase, make_eigen(pylon_subcase, [a, b], SPEEDS))
+    assert tracks.mode_count == 2 and tracks.present().all()
+    for t in range(2):
+        dominant = np.argmax(np.abs(tracks.shapes[:, t, :]), axis=1)
+        assert len(set(dominant)) == 1, "a track swapped modes at the near-crossing"
