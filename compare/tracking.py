@@ -41,11 +41,12 @@ class TrackingSettings:
     """A pairing dearer than this (e.g. MAC 0.2 and 40 % off in frequency) starts a new track instead."""
     min_mac: float = 0.4
     """A root whose shape correlates less than this with the track's last one is another mode, however close in
-    frequency: it starts a track of its own. Measured over Figs. 7, 13 (0.4), 16 (-15, -45 deg) and 17 (890.4 RPM),
-    both solvers, 10-kt steps: true continuations have MAC 0.92 or more (the elastic rotor's regressive lag
-    veering through the wing beam near 40 kt); the roots that took a vanished mode's place (solver_modal's 1/rev
-    aerodynamic-state roots where its flap collective is missing, Figs. 16-17) 0.01-0.21. 0.4 also stays below
-    the 0.5 that any real shape has against a circular whirl, so a whirling pair that turns real may go on."""
+    frequency: it starts a track of its own. Measured over Figs. 3, 6, 7, 9, 13 (0.4, 0.6), 16 (-15, -45 deg) and 17
+    (890.4 RPM), both solvers, some 7300 10-kt steps: true continuations have MAC 0.92 or more (the elastic rotor's
+    regressive lag veering through the wing beam near 40 kt); the roots that took a lost mode's place
+    (solver_modal's 1/rev aerodynamic-state roots where its flap collective is missing, Figs. 13, 16, 17)
+    0.01-0.21. 0.4 also stays below the 0.5 that any real shape has against a circular whirl, so a whirling pair
+    that turns real may go on."""
     pair_mac: float = 0.8
     """Two real roots at one speed are one overdamped mode when their shapes correlate at least this well (the
     two real roots of a heavily damped mode share its shape; 0.8 leaves room for the coupling that makes them
