@@ -69,12 +69,12 @@ class ModeTracks:
     coordinates: tuple[str, ...]
     given_labels: tuple[str, ...] = ()
     """Per track, the mode name the results gave (label-only results, no shapes); empty when tracked by shape."""
-    partner_row: np.ndarray | None = None
+    partner_row: np.ndarray
     """The second real root of an overdamped pair (index into the eigen table), -1 where the cell is one root."""
-    natural_frequency_hz: np.ndarray | None = None
+    natural_frequency_hz: np.ndarray
     """sqrt of the product of the mode's two roots over 2 pi: |lambda| / 2 pi for a complex pair, sqrt(r1 r2) / 2 pi
     for an overdamped pair (|r| / 2 pi for a lone real root): continuous through critical damping."""
-    equivalent_damping: np.ndarray | None = None
+    equivalent_damping: np.ndarray
     """-(sum of the two roots) / (2 x their natural frequency): the damping ratio for a complex pair, above 1 for an
     overdamped pair (below -1 if both roots are unstable, NaN if one is: a divergence)."""
 
@@ -87,7 +87,7 @@ class ModeTracks:
 
     def overdamped(self) -> np.ndarray:
         """(speed, mode): the cell is a pair of real roots."""
-        return self.partner_row >= 0 if self.partner_row is not None else np.zeros(self.row.shape, dtype=bool)
+        return self.partner_row >= 0
 
 
 @dataclass(frozen=True)
@@ -161,22 +161,16 @@ def _cells(rows: np.ndarray, roots: np.ndarray, shapes: np.ndarray,
            settings: TrackingSettings) -> list[tuple[int, int]]:
     """The cells at one speed: each oscillating root alone; real roots paired, most alike first, while their shapes
     correlate at least settings.pair_mac (least damped root first); a real root left over stands alone."""
-    real = [r for r in rows if roots[r].imag == 0.0]
     cells = [(int(r), -1) for r in rows if roots[r].imag != 0.0]
-    if len(real) >= 2:
-        correlation = np.triu(mac(shapes[real], shapes[real]), k=1)
-        while True:
-            i, j = np.unravel_index(np.argmax(correlation), correlation.shape)
-            if correlation[i, j] < settings.pair_mac:
-                break
-            first, second = sorted((real[i], real[j]), key=lambda r: -roots[r].real)
-            cells.append((int(first), int(second)))
-            correlation[[i, j], :] = correlation[:, [i, j]] = -1.0
-        paired = {r for c in cells for r in c}
-        cells += [(int(r), -1) for r in real if r not in paired]
-    else:
-        cells += [(int(r), -1) for r in real]
-    return cells
+    real = [r for r in rows if roots[r].imag == 0.0]
+    correlation = np.triu(mac(shapes[real], shapes[real]), k=1) if len(real) >= 2 else np.zeros((0, 0))
+    while correlation.size and correlation.max() >= settings.pair_mac:
+        i, j = np.unravel_index(np.argmax(correlation), correlation.shape)
+        first, second = sorted((real[i], real[j]), key=lambda r: -roots[r].real)
+        cells.append((int(first), int(second)))
+        correlation[[i, j], :] = correlation[:, [i, j]] = -1.0
+    paired = {r for cell in cells for r in cell}
+    return cells + [(int(r), -1) for r in real if r not in paired]
 
 
 def _natural(cells: list[tuple[int, int]], roots: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
