@@ -82,10 +82,12 @@ class Stability:
     mass: np.ndarray
     damping: np.ndarray
     stiffness: np.ndarray
-    station_matrices: list             # (M, C, K) per station, fixed frame
+    station_matrices: list             # (M, C, K) per station averaged, fixed frame
     step_check: float
     floquet_exponents: np.ndarray | None = None
     aero_roots: np.ndarray | None = None          # the aerodynamic states' own roots (unsteady model), not tabled
+    station_azimuths: np.ndarray | None = None    # psi (rad) of the stations averaged
+    sector_difference: float = float("nan")       # fixed-frame matrices at psi vs psi + 2 pi / N (averaged_stations)
 
 
 def _shifted(state: fe.State, dt: float) -> fe.State:
@@ -433,10 +435,98 @@ def tangent_step_check(rotor: FeRotor, state: fe.State, evaluation, step: float)
     return float(worst)
 
 
+SECTOR_TOLERANCE = 1e-7
+"""Largest difference, relative to each matrix's largest entry, between the fixed-frame matrices at psi and at
+psi + 2 pi / N for which the stations of one 2 pi / N sector stand for all of them. Measured on Figs. 7 and 10
+(12 stations, each computed from scratch): 3e-15 (M), 2e-12 (K, the aerodynamic state terms), 1.3e-9 (C: the
+time differences of T); a blade-asymmetric trim or model differs at the size of its asymmetry, and a
+difference below this moves the average, and so the roots, by less than 1e-7 relative."""
+
+
+class _Stations:
+    """Linearizes the trim at its azimuth stations on demand: the fixed-frame (M, C, K) and, with unsteady
+    aerodynamics, the states' fixed-frame terms of station j. The first station linearized is station 0; what
+    it leaves (tangents, constraint loads, the reduction's time-invariant parts, the states' coupling) is
+    reused at every station that differs from it only in time."""
+
+    def __init__(self, trim_rotor: FeRotor, free_rotor: FeRotor, trim: TrimResult, stations: int, damping_z,
+                 unsteady: bool, check_step: float | None):
+        steps = len(trim.states)
+        if steps % stations:
+            raise ValueError(f"{stations} azimuth stations do not fall on the {steps} trim steps")
+        self.trim_rotor, self.rotor, self.trim = trim_rotor, free_rotor, trim
+        self.stride, self.damping_z, self.unsteady, self.check_step = steps // stations, damping_z, unsteady, check_step
+        self.step_check = float("nan")
+        self.first = self.first_state = self.first_loads = self.first_basis = self.reference = None
+        self.coupling = None
+
+    def at(self, j: int):
+        """(psi, (M, C, K) fixed frame, state terms or None) at station j."""
+        rotor = self.rotor
+        held_state = self.trim.states[j * self.stride]
+        reuse = self.first is not None and _only_time_differs(rotor, held_state, self.trim.states[0])
+        state, loads = stability_state(self.trim_rotor, rotor, held_state, self.first_loads if reuse else None)
+        if self.first is None:
+            self.first_loads = loads
+        if self.unsteady and not (reuse and self.coupling is not None):
+            # the states held at their trim values (steady: alpha_34); fe's tangents are then at constant
+            # states, and their coupling is the rest (same at every station that differs only in time)
+            rotor.aero.hold_states(rotor.model, state)
+            self.coupling = rotor.aero.state_coupling(rotor.model, state)
+        ev = self.first.moved_in_time(rotor, state, loads[1]) if reuse else None
+        if ev is None:
+            ev = Tangents.assembled(rotor, state)
+        first = self.first is None
+        if first:
+            self.first, self.first_state = ev, state
+            if self.check_step is not None:
+                self.step_check = tangent_step_check(rotor, state, ev, self.check_step)
+        mz, cz, kz, basis, reference, basis_rate = reduced_matrices(rotor, state, self.damping_z, ev,
+                                                                    self.reference if reuse else None,
+                                                                    basis_rate=True)
+        if first:
+            self.first_basis, self.reference = basis, reference
+        omega = rotor.omega_rad_per_s
+        psi = omega * state.time_s
+        matrices = mbc.transform_matrices(mz, cz, kz, rotor.n_airframe + 2, rotor.blade_count, rotor.dofs_per_blade,
+                                          psi, omega)
+        terms = _state_terms(rotor, state, self.coupling, basis, basis_rate, psi) if self.unsteady else None
+        return psi, matrices, terms
+
+
+def sector_difference(station, image) -> float:
+    """Largest relative difference between two stations' fixed-frame matrices (and state terms), each matrix
+    relative to its largest entry at the first."""
+    pairs = list(zip(station[1], image[1])) + (list(zip(station[2], image[2])) if station[2] is not None else [])
+    return max(float(np.abs(a - b).max() / max(np.abs(a).max(), 1e-300)) for a, b in pairs)
+
+
+def averaged_stations(linearize, stations: int, blade_count: int, by_symmetry: bool = True):
+    """(stations averaged, sector difference) for the average over `stations` equally spaced stations.
+
+    With identical blades in axial flight and a trim converged to blade-symmetric periodicity, the
+    configuration at psi + 2 pi / N is the one at psi with every blade's role passed to the next, so the
+    fixed-frame matrices at the two are equal and the stations of one 2 pi / N sector, each standing for its N
+    images, give the same average. The premise is measured at run time on station 0 and its first image: within
+    SECTOR_TOLERANCE the sector's stations are returned; otherwise (or when the stations do not fall into N
+    equal sectors, or by_symmetry is off) every station. The difference is nan when not measured."""
+    sector = stations // blade_count if by_symmetry and stations % blade_count == 0 else stations
+    computed = [linearize(j) for j in range(sector)]
+    if sector == stations:
+        return computed, float("nan")
+    image = linearize(sector)
+    difference = sector_difference(computed[0], image)
+    if difference <= SECTOR_TOLERANCE:
+        return computed, difference
+    return computed + [image] + [linearize(j) for j in range(sector + 1, stations)], difference
+
+
 def analyze_stability(trim_rotor: FeRotor, free_rotor: FeRotor, subcase: SubCase, trim: TrimResult, coordinate_names,
-                      speed_kt: float, aero: bool = True, check: bool = True, floquet: bool | None = None) -> Stability:
+                      speed_kt: float, aero: bool = True, check: bool = True, floquet: bool | None = None,
+                      by_symmetry: bool = True) -> Stability:
     """Constant-coefficient stability at the trim (see the module docstring); trim_rotor is the held model
-    the trim was marched with, free_rotor the model with the airframe free."""
+    the trim was marched with, free_rotor the model with the airframe free. by_symmetry: average over one
+    2 pi / N sector of the stations when the run-time check allows it (averaged_stations), else over all."""
     numerics = subcase.numerics.fem
     zeta = subcase.model.rotor.structural_damping_ratio
     for rotor in (trim_rotor, free_rotor):
@@ -445,57 +535,27 @@ def analyze_stability(trim_rotor: FeRotor, free_rotor: FeRotor, subcase: SubCase
     damping_z, _ = rotor_damping(trim_rotor, trim.states[0], zeta)
     unsteady = free_rotor.aero.line.unsteady and aero
     free_rotor.aero.release_states()          # constraint loads of the trim state with its steady states
-    n_fixed = free_rotor.n_airframe + 2
-    omega = free_rotor.omega_rad_per_s
-    steps = len(trim.states)
-    if steps % numerics.stability_azimuths:
-        raise ValueError(f"{numerics.stability_azimuths} azimuth stations do not fall on the {steps} trim steps")
-    stations, state_stations, worst = [], [], float("nan")
-    first = first_state = first_loads = first_basis = station_reference = coupling = None
-    for j, index in enumerate(np.arange(numerics.stability_azimuths) * (steps // numerics.stability_azimuths)):
-        held_state = trim.states[index]
-        reuse = j > 0 and _only_time_differs(free_rotor, held_state, trim.states[0])
-        state, loads = stability_state(trim_rotor, free_rotor, held_state, first_loads if reuse else None)
-        if j == 0:
-            first_loads = loads
-        if unsteady and not (reuse and coupling is not None):
-            # the states held at their trim values (steady: alpha_34); fe's tangents are then at constant
-            # states, and their coupling is the rest (same at every station that differs only in time)
-            free_rotor.aero.hold_states(free_rotor.model, state)
-            coupling = free_rotor.aero.state_coupling(free_rotor.model, state)
-        ev = None if not reuse else first.moved_in_time(free_rotor, state, loads[1])
-        if ev is None:
-            ev = Tangents.assembled(free_rotor, state)
-        if j == 0:
-            first, first_state = ev, state
-            if check:
-                worst = tangent_step_check(free_rotor, state, ev, numerics.linearization_step)
-        mz, cz, kz, basis, reference, basis_rate = reduced_matrices(free_rotor, state, damping_z, ev,
-                                                                    station_reference if reuse else None,
-                                                                    basis_rate=True)
-        if j == 0:
-            first_basis, station_reference = basis, reference
-        psi = omega * state.time_s
-        stations.append(mbc.transform_matrices(mz, cz, kz, n_fixed, free_rotor.blade_count,
-                                               free_rotor.dofs_per_blade, psi, omega))
-        if unsteady:
-            state_stations.append(_state_terms(free_rotor, state, coupling, basis, basis_rate, psi))
+    linearizer = _Stations(trim_rotor, free_rotor, trim, numerics.stability_azimuths, damping_z, unsteady,
+                           numerics.linearization_step if check else None)
+    averaged, difference = averaged_stations(linearizer.at, numerics.stability_azimuths, free_rotor.blade_count,
+                                             by_symmetry)
     free_rotor.aero.release_states()
+    worst = linearizer.step_check
     if check and worst > STEP_CHECK_LIMIT:
         raise ArithmeticError(f"tangent check failed: relative difference {worst:.2e}")
-    m_ = np.mean([s[0] for s in stations], axis=0)
-    c_ = np.mean([s[1] for s in stations], axis=0)
-    k_ = np.mean([s[2] for s in stations], axis=0)
-    states = tuple(np.mean([s[i] for s in state_stations], axis=0) for i in range(4)) if unsteady else None
+    stations = [s[1] for s in averaged]
+    m_, c_, k_ = (np.mean([s[i] for s in stations], axis=0) for i in range(3))
+    states = tuple(np.mean([s[2][i] for s in averaged], axis=0) for i in range(4)) if unsteady else None
     limit = ELASTIC_EIGEN_LIMIT_HZ if free_rotor.elastic is not None else None
     values, vectors = eigen_roots(m_, c_, k_, limit, states)
     aero_roots = None
     if unsteady:
         own = aero_state_roots(values, states[3])
         aero_roots, values, vectors = values[own], values[~own], vectors[:, ~own]
-    projection = named_projection(free_rotor, first_state, coordinate_names, first_basis)
+    projection = named_projection(free_rotor, linearizer.first_state, coordinate_names, linearizer.first_basis)
     shapes = projection @ vectors
-    result = Stability(values, shapes, m_, c_, k_, stations, worst, aero_roots=aero_roots)
+    result = Stability(values, shapes, m_, c_, k_, stations, worst, aero_roots=aero_roots,
+                       station_azimuths=np.array([s[0] for s in averaged]), sector_difference=difference)
     if numerics.floquet if floquet is None else floquet:
         result.floquet_exponents = floquet_exponents(trim_rotor, free_rotor, trim, damping_z)
     return result

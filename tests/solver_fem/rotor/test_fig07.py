@@ -108,7 +108,8 @@ def test_fig07_mbc_matrices_are_the_same_at_every_station():
     sc = fig7((150.0,))
     held, free = build_fe_rotor(sc, airframe="held"), build_fe_rotor(sc)
     trim = zero_torque_trim(held, sc, 150.0)
-    result = analyze_stability(held, free, sc, trim, coordinate_names(sc), 150.0)
+    result = analyze_stability(held, free, sc, trim, coordinate_names(sc), 150.0, by_symmetry=False)
+    assert len(result.station_matrices) == 12
     for which in range(3):
         reference = result.station_matrices[0][which]
         scale = np.abs(reference).max()

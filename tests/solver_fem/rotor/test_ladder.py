@@ -230,7 +230,7 @@ def test_multiblade_matrices_are_the_same_at_every_azimuth_in_axial_flow():
     sc = variant(FIG4, speeds=[100.0])
     held, free = build_pair(sc)
     trim = zero_torque_trim(held, sc, 100.0)
-    result = analyze_stability(held, free, sc, trim, coordinate_names(sc), 100.0)
+    result = analyze_stability(held, free, sc, trim, coordinate_names(sc), 100.0, by_symmetry=False)
     assert len(result.station_matrices) == 12
     for which in range(3):
         reference = result.station_matrices[0][which]
