@@ -69,6 +69,13 @@ Fig. 7 rotor has ~54 below it (both signs of the frequency). Measured against th
 matrices on the Table 4 fan case: within 7e-6 up to the limit (the dense solution is the less accurate one
 for the lowest roots: 1.5e-5 on the regressive gimbal at 0.1 Hz)."""
 
+ARNOLDI_EXTRA_VECTORS = 60
+"""Krylov basis size beyond the roots asked (ARPACK's ncv = k + this; its default 2k + 1 is for hard spectra).
+With the aerodynamic states the request is ~315 roots of 1,161: the default basis of 631 vectors made the
+Arnoldi solve cost what a dense eigen-solution does (0.79 s), k + 60 converges in one pass (ncv + 1 operator
+applications) in 0.34 s with roots equal to 1.4e-12 and eigenvectors to 1e-15 (Fig. 10 at 150 and 190 kt); k +
+20 needed restarts (0.48 s). Without states (k = 60) it is ARPACK's default to one vector."""
+
 STEP_CHECK_LIMIT = 1e-4
 """Largest relative difference accepted between the assembled tangent (applied to a direction) and a
 central difference of the residual along it at two step sizes: 1e-4 is far above the ~1e-8 measured and far
@@ -373,7 +380,8 @@ def eigen_roots(mass, damping, stiffness, frequency_limit_hz=None, states=None):
     start = np.full(size, 1.0 / math.sqrt(size))            # a fixed start: the same roots on every run
     while True:
         k = min(wanted, size - 2)
-        inverse_values, vectors = spla.eigs(operator, k=k, which="LM", v0=start)
+        inverse_values, vectors = spla.eigs(operator, k=k, ncv=min(k + ARNOLDI_EXTRA_VECTORS, size - 1), which="LM",
+                                            v0=start)
         values = 1.0 / inverse_values
         keep = np.abs(values) <= limit
         if not keep.all() or k == size - 2:
