@@ -443,12 +443,15 @@ def tangent_step_check(rotor: FeRotor, state: fe.State, evaluation, step: float)
     return float(worst)
 
 
-SECTOR_TOLERANCE = 1e-7
+SECTOR_TOLERANCE = 1e-6
 """Largest difference, relative to each matrix's largest entry, between the fixed-frame matrices at psi and at
-psi + 2 pi / N for which the stations of one 2 pi / N sector stand for all of them. Measured on Figs. 7 and 10
-(12 stations, each computed from scratch): 3e-15 (M), 2e-12 (K, the aerodynamic state terms), 1.3e-9 (C: the
-time differences of T); a blade-asymmetric trim or model differs at the size of its asymmetry, and a
-difference below this moves the average, and so the roots, by less than 1e-7 relative."""
+psi + 2 pi / N for which the stations of one 2 pi / N sector stand for all of them. Measured over whole sweeps
+(station 0 against station 4 of 12): Fig. 7 8e-9 to 1.8e-8, Fig. 10 1.1e-9, Fig. 4 3.4e-9, Fig. 6 4.8e-10 (C:
+the time differences of T), Fig. 3 1.1e-7 to 1.5e-7 (K: the rigid pylon's rate-step rounding, which makes its
+stations differ by that much within a sector too, tests/solver_fem/rotor/test_ladder.py); M to 3e-15. A
+difference below the tolerance moves the average by less than itself (Fig. 3 at 1.3e-7: K's average by 2.3e-8,
+the roots by 5.5e-8 relative), below the roots' run-to-run noise (2e-6); a blade-asymmetric trim or model
+differs at the size of its asymmetry (5e-4 for one rigid blade moved 1e-3 in, test_station_symmetry.py)."""
 
 
 class _Stations:

@@ -58,8 +58,8 @@ def test_matrices_repeat_every_two_pi_over_n(case, elastic):
     sector = 12 // 3
     worst = max(_relative(stations[j + s * sector][i], stations[j][i])
                 for j in range(sector) for s in (1, 2) for i in range(3))
-    # measured 1.3e-9 (C, the time differences of T) on Figs. 7 and 10; a blade-asymmetric model or trim
-    # differs at the size of its asymmetry (1e-3 below)
+    # measured 3.4e-9 (Fig. 4) and 1e-8 (this elastic case; C, the time differences of T); a blade-asymmetric
+    # model or trim differs at the size of its asymmetry (5e-4 below)
     assert worst <= SECTOR_TOLERANCE
 
 
@@ -68,16 +68,16 @@ def test_sector_average_is_the_full_average(elastic):
     assert len(reduced.station_matrices) == 4
     np.testing.assert_allclose(reduced.station_azimuths, full.station_azimuths[:4])
     assert reduced.sector_difference <= SECTOR_TOLERANCE
-    # the averages differ by the stations' own differences (above), far below the linearization's 1e-8
+    # the averages differ by less than the stations' own differences (above; measured 3e-9 on C)
     for a, b in ((reduced.mass, full.mass), (reduced.damping, full.damping), (reduced.stiffness, full.stiffness)):
         assert _relative(a, b) <= SECTOR_TOLERANCE
     lam_full, lam_reduced = full.eigenvalues, reduced.eigenvalues
     assert lam_full.size == lam_reduced.size
     rows, cols = linear_sum_assignment(np.abs(lam_full[:, None] - lam_reduced[None, :]))
     lam_full, lam_reduced = lam_full[rows], lam_reduced[cols]
-    # roots up to 1 kHz move by up to 5e-7 relative for matrix changes of 3e-10 (measured; the Arnoldi solution
-    # of the states' system near the limit is that sensitive: solver_fem/README.md); 1e-5 is still far below
-    # a root moved by a sector that stood for the wrong average
+    # measured 1.8e-7 (the roots near 1 kHz; below 100 Hz ~1e-8): the Arnoldi solution of the states' system
+    # near the limit moves by up to 5e-7 for matrix changes of 3e-10 (solver_fem/README.md); 1e-5 is still
+    # far below a root moved by a sector that stood for the wrong average
     assert (np.abs(lam_full - lam_reduced) / np.abs(lam_full)).max() < 1e-5
 
 
