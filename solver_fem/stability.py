@@ -11,9 +11,9 @@ driven joint joins the inertial shaft to the rotating hub; T' and T'' by central
 rotor structural damping (solver_fem.damping) acts on the rotor coordinates relative to the shaft, in hub
 axes: T_r C_r (T_r^T z' + T_r'^T z) with T_r the gimbal's rotation into shaft axes. Blade coordinates go
 to multiblade coordinates (solver_fem.mbc), the fixed-frame matrices are averaged (constant-coefficient
-approximation), the inflow stays frozen at its trim value. Floquet (optional): the monodromy matrix of the
-periodic system in z over one revolution (fourth-order Magnus steps with the linearization at two Gauss
-points of each trim step).
+approximation; over one 2 pi / N sector of the stations when the blades repeat: averaged_stations), the
+inflow stays frozen at its trim value. Floquet (optional): the monodromy matrix of the periodic system in z
+over one revolution (fourth-order Magnus steps with the linearization at two Gauss points of each trim step).
 """
 
 from __future__ import annotations
