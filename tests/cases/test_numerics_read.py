@@ -119,7 +119,8 @@ def kicked_march(subcase) -> tuple:
 
 
 def stations(subcase) -> tuple:
-    """The number of azimuth stations solver_fem's stability analysis averages."""
+    """The azimuth stations solver_fem's stability analysis averages: with identical blades in axial flight those
+    of one 2 pi / N sector of the case's stability_azimuths (solver_fem.stability), so 4 of 12 and 2 of 6."""
     from cases.results import coordinate_names
     from solver_fem.fe_rotor import build_fe_rotor
     from solver_fem.stability import analyze_stability
@@ -128,7 +129,8 @@ def stations(subcase) -> tuple:
     held, free = build_fe_rotor(subcase, airframe="held"), build_fe_rotor(subcase)
     speed = subcase.model.operating.speeds_kt[0]
     trim = zero_torque_trim(held, subcase, speed)
-    return (len(analyze_stability(held, free, subcase, trim, coordinate_names(subcase), speed).station_matrices),)
+    stability = analyze_stability(held, free, subcase, trim, coordinate_names(subcase), speed)
+    return tuple(np.round(stability.station_azimuths, 12))
 
 
 OBSERVABLES = {"kicked_march": kicked_march, "stations": stations}
