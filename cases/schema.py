@@ -115,6 +115,13 @@ class Operating:
                                   source="Table 1", gt=0.0,
             why='the rotor turns (a fan diagram starts from a small positive speed, docs/design.md); the upper bound, '
                 'hover tip Mach 1, is in CROSS_FIELD_BOUNDS')
+    rotor_speed_reference: str = spec("shaft", meaning="what the rotor speed is constant relative to: shaft (an "
+                                      "airframe roll of the shaft about its own axis turns the rotor with it and "
+                                      "takes the drive's torque) or inertial (the drive holds the rotor's azimuth "
+                                      "in inertial space: the rotor and rotating swashplate follow the shaft's "
+                                      "translation and tilt but not its roll, which neither turns them nor takes "
+                                      "their torque; docs/design.md 'Rotor speed')",
+                                      source="assumption A-OMEGA", choices=("shaft", "inertial"))
     collective_deg: float = spec(0.0, unit="deg", meaning="commanded collective where nothing trims it (vacuum, "
                                  "aero.loads = none); with air loads the zero-torque trim finds it and this is refused",
                                  source="verification set-up (docs/design.md, vacuum and fan)", ge=-89.0, le=89.0,
@@ -153,6 +160,14 @@ class PitchLink:
                                           "collective",
                                           source="paper text after Table 2", gt=0.0,
             why='the swashplate end lies aft of the hub plane (paper: 12 in); at zero the link has no length')
+    horn_orientation: str = spec("turns_with_collective", meaning="turns_with_collective (the horn is fixed to the "
+                                 "blade and turns with it; the collective moves the swashplate, so delta3 and the "
+                                 "control stiffness change with it) or zero_collective (the collective is a built-in "
+                                 "rotation between horn and blade: the horn stays at its zero-collective orientation "
+                                 "and the swashplate at its zero-collective position at every trim, so the link "
+                                 "geometry, delta3 and the lever arm are those of zero collective; docs/design.md "
+                                 "'Pitch link and delta3')",
+                                 source="assumption A-LINK", choices=("turns_with_collective", "zero_collective"))
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -5,6 +5,12 @@
 - Table 3 modes: an fe.ModalSuperElement on the shaft node, unit generalized mass, or I - m Phi_t^T Phi_t
   with `remove_lumped_mass` (assumption A-MASS); stiffness diag(omega^2); modal damping from the case.
 - Fixed, or held (rotor-only trim): nothing here; the shaft node is fixed by the caller.
+
+The shaft node carries the rotor's driven joints (rotor_joints), so it moves as the rotor's drive does. With the
+rotor speed constant relative to inertial space (operating.rotor_speed_reference = inertial, assumption A-OMEGA)
+the drive holds the rotor's azimuth in inertial space: the shaft node follows each mode's hub translation and tilt
+but not its roll about X (that column of the shapes is zero on the node), so the roll neither turns the rotor nor
+takes its torque. The modal mass and stiffness are the modes' own either way.
 """
 
 from __future__ import annotations
@@ -38,8 +44,14 @@ def airframe_names(airframe: Airframe) -> list:
     return []
 
 
-def add_airframe(model: fe.Model, shaft: int, airframe: Airframe, kind: str, held: bool) -> AirframeModel:
-    """The airframe elements on the shaft node (none when held: the trim holds it at zero)."""
+SHAFT_ROLL = 3
+"""The hub rotation about X among a mode's six shape components (x, y, z, theta_x, theta_y, theta_z)."""
+
+
+def add_airframe(model: fe.Model, shaft: int, airframe: Airframe, kind: str, held: bool,
+                 rotor_follows_roll: bool = True) -> AirframeModel:
+    """The airframe elements on the shaft node (none when held: the trim holds it at zero); rotor_follows_roll
+    False: the node does not take the modes' roll about X (rotor speed constant in inertial space)."""
     if held or kind == "fixed":
         return AirframeModel(kind)
     names = airframe_names(airframe)
@@ -59,7 +71,10 @@ def add_airframe(model: fe.Model, shaft: int, airframe: Airframe, kind: str, hel
     mass = np.eye(len(w))
     if modal.rotor_mass_accounting == "remove_lumped_mass":
         mass = mass - (modal.lumped_rotor_weight_lb / GRAVITY_IN_PER_S2) * phi[:, :3] @ phi[:, :3].T
-    element = model.add(fe.ModalSuperElement(model, shaft, w, phi, generalized_mass=mass,
+    on_shaft = phi.copy()
+    if not rotor_follows_roll:
+        on_shaft[:, SHAFT_ROLL] = 0.0
+    element = model.add(fe.ModalSuperElement(model, shaft, w, on_shaft, generalized_mass=mass,
                                              generalized_stiffness=np.diag(w**2),
                                              generalized_damping=np.diag(2.0 * modal.structural_damping_ratio * w)))
     return AirframeModel(kind, names, element.scalar_ids[0])

@@ -337,11 +337,12 @@ def build_fe_rotor(subcase: SubCase, *, airframe: str = "case", lock_feathering:
     else:
         add_rigid_blade_bearings(model, nodes, rotor, spans, leads, lock_feathering)
     control = None if lock_feathering else add_pitch_links(model, nodes, rotor.pitch_link, spans, leads, center,
-                                                           math.radians(rotor.precone_deg))
+                                                           math.radians(rotor.precone_deg), s)
     line = LiftingLine.from_case(rotor, m.aero, op, subcase.numerics.fem.aero_lag_states)
     aero = (_beam_lifting_line(model, rotor, line, elastic) if elastic_blades
             else _rigid_lifting_line(model, rotor, line, nodes, spans, leads, twist))
-    airframe_model = add_airframe(model, nodes.shaft, m.airframe, kind, held)
+    airframe_model = add_airframe(model, nodes.shaft, m.airframe, kind, held,
+                                  rotor_follows_roll=op.rotor_speed_reference == "shaft")
     if held:
         model.fix(nodes.shaft)
     return FeRotor(model=model, subcase_id=subcase.id, blade_count=n, rotation=s, omega_rad_per_s=omega,

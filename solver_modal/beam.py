@@ -369,7 +369,8 @@ def _bearing_energy(bearing: Bearing, pa, ta, pb, tb) -> np.ndarray:
 
 
 def _link_energy(horn: Horn, point, triad, tilt, collective) -> np.ndarray:
-    return horn.link.energy(point + np.einsum("...ij,j->...i", triad, horn.arm), tilt, collective)
+    arm = horn.link.on_body(horn.arm, collective)
+    return horn.link.energy(point + np.einsum("...ij,...j->...i", triad, arm), tilt, collective)
 
 
 # --- assembly ------------------------------------------------------------------------------------

@@ -60,17 +60,31 @@ def mount(case) -> Mount:
 
 @dataclass(frozen=True)
 class PitchLink:
-    """Horn point and swashplate end at zero collective (docs/design.md pitch-link convention) and the link spring."""
+    """Horn point and swashplate end at zero collective (docs/design.md pitch-link convention) and the link spring.
+
+    horn_at_zero_collective (rotor.pitch_link.horn_orientation = zero_collective, assumption A-LINK): the
+    collective is a built-in rotation between horn and blade, so the horn sits on its body turned back by the
+    collective about the span axis and the swashplate end stays at its zero-collective position."""
 
     horn_pos: np.ndarray        # (3,) horn attachment at zero collective and deflection, blade frame
     swash_pos: np.ndarray       # (3,) swashplate end at zero collective, hub frame (directly aft of the mounted horn)
     length_in: float
     stiffness_lb_per_in: float
     mount: Mount = Mount()
+    horn_at_zero_collective: bool = False
+
+    def on_body(self, arm: np.ndarray, collective) -> np.ndarray:
+        """A horn vector (3,) given at zero collective in the axes of the body that carries the horn, as that body
+        carries it at the commanded collective (..., 3): unchanged, or turned back by the collective."""
+        if not self.horn_at_zero_collective:
+            return arm + 0 * np.asarray(collective)[..., None]
+        return np.einsum("...ij,j->...i", rotation_x(-np.asarray(collective)), arm)
 
     def swash_shift(self, collective) -> np.ndarray:
         """Axial shift of the swashplate end that a rigid, unloaded link needs for the commanded collective
-        (feathering about the coned pitch axis)."""
+        (feathering about the coned pitch axis); none when the horn stays at zero collective."""
+        if self.horn_at_zero_collective:
+            return 0 * np.asarray(collective)
         horn = self.mount.positions(np.einsum("...ij,j->...i", rotation_x(collective), self.horn_pos))
         d = horn - self.swash_pos
         return d[..., 2] - np.sqrt(self.length_in**2 - d[..., 1]**2 - d[..., 0]**2)
@@ -103,7 +117,8 @@ def pitch_link(case) -> PitchLink:
     where = mount(case)
     horn, swash = horn_geometry(pl, math.radians(pl.delta3_deg), where)
     return PitchLink(horn_pos=horn, swash_pos=swash, length_in=pl.swashplate_below_hub_in,
-                     stiffness_lb_per_in=pl.stiffness_lb_per_in, mount=where)
+                     stiffness_lb_per_in=pl.stiffness_lb_per_in, mount=where,
+                     horn_at_zero_collective=pl.horn_orientation == "zero_collective")
 
 
 class Blade(Protocol):

@@ -46,7 +46,7 @@ class AirframeModel:
     damping: np.ndarray
     stiffness: np.ndarray
     translation: np.ndarray        # (3, n) hub translation per unit coordinate (linear part)
-    rotation: np.ndarray           # (3, n) hub rotation vector per unit coordinate
+    rotation: np.ndarray           # (3, n) hub rotation vector the rotor follows per unit coordinate (rotor_turn)
     pivot_offset: np.ndarray       # (3,) hub position relative to the rotation centre (rigid pylon); zero for modes
 
     @property
@@ -117,6 +117,22 @@ def frame_maps(rotation: int) -> tuple[np.ndarray, np.ndarray]:
     return P, np.linalg.det(P) * P
 
 
+SHAFT_AXIS = np.array([0.0, 0.0, 1.0])
+"""The shaft in canonical rotor axes (z_c = -X)."""
+
+
+def rotor_turn(case: SubCase, hub_rotation: np.ndarray) -> np.ndarray:
+    """The part (3, n) of the airframe's hub rotation (3, n, canonical axes) that turns the rotor.
+
+    Rotor speed constant relative to the shaft: all of it, so a roll of the shaft about its own axis adds to the
+    spin. Relative to inertial space (assumption A-OMEGA): the drive holds the rotor's azimuth in inertial space,
+    so the rotor follows the shaft's tilt but not that roll; the roll coordinate then neither turns the rotor nor
+    takes its torque (the drive's reaction is in inertial space)."""
+    if case.model.operating.rotor_speed_reference == "shaft":
+        return hub_rotation
+    return hub_rotation - np.outer(SHAFT_AXIS, SHAFT_AXIS @ hub_rotation)
+
+
 def build_airframe(case: SubCase, lock_pylon: bool = False) -> AirframeModel:
     af = case.model.airframe
     P, Q = frame_maps(case.model.rotor.rotation)
@@ -134,7 +150,8 @@ def build_airframe(case: SubCase, lock_pylon: bool = False) -> AirframeModel:
         return AirframeModel(names=("pylon_pitch",), mass=np.array([[mast]]),
                              damping=np.array([[p.pitch_damper_in_lb_s_per_rad]]),
                              stiffness=np.array([[p.pitch_spring_in_lb_per_rad]]),
-                             translation=np.zeros((3, 1)), rotation=rot[:, None], pivot_offset=offset)
+                             translation=np.zeros((3, 1)), rotation=rotor_turn(case, rot[:, None]),
+                             pivot_offset=offset)
     md = af.modal
     modes = md.modes
     t = np.array([[mo.x_in, mo.y_in, mo.z_in] for mo in modes]).T
@@ -145,7 +162,7 @@ def build_airframe(case: SubCase, lock_pylon: bool = False) -> AirframeModel:
         mass = mass - GRAVITY_IN_PER_S2**-1 * md.lumped_rotor_weight_lb * t.T @ t
     damping = np.diag(2.0 * md.structural_damping_ratio * omega)   # zeta on unit generalized mass (Table 3)
     return AirframeModel(names=tuple(mo.name for mo in modes), mass=mass, damping=damping,
-                         stiffness=np.diag(omega**2), translation=P @ t, rotation=Q @ th,
+                         stiffness=np.diag(omega**2), translation=P @ t, rotation=rotor_turn(case, Q @ th),
                          pivot_offset=np.zeros(3))
 
 

@@ -138,8 +138,8 @@ class RigidBlade:
         if self.n_dof == 0:
             return np.zeros(q.shape[:-1], dtype=q.dtype)
         R, t = self.pose(q, collective)
-        energy = self.link.energy(self.mount.positions(t + np.einsum("...ij,j->...i", R, self.link.horn_pos)), tilt,
-                                  collective)
+        horn = np.einsum("...ij,...j->...i", R, self.link.on_body(self.link.horn_pos, collective))
+        energy = self.link.energy(self.mount.positions(t + horn), tilt, collective)
         if self.load_path == "single":
             return energy + 0.5 * self.feather_spring * q[..., 0] ** 2
         pi0 = np.array([self.inner_station, 0.0, 0.0])
