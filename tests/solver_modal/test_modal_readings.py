@@ -126,9 +126,10 @@ def rotor_on_a_roll_spring(reference: str):
 
 
 def roll_root(result) -> complex:
+    """The root with the largest roll component (every other root's is zero to rounding)."""
     eigen = result.eigen
     share = np.hypot(eigen["shape_shaft_roll_re"], eigen["shape_shaft_roll_im"])
-    row = eigen[eigen["imag_rad_per_s"] > 0].loc[lambda e: share[e.index] > 0.999].iloc[0]
+    row = eigen.loc[share.idxmax()]
     return complex(row["real_per_s"], row["imag_rad_per_s"])
 
 

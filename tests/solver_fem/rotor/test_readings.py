@@ -1,0 +1,149 @@
+"""Two readings of the paper as model options in solver_fem (assumptions A-LINK and A-OMEGA): the pitch horn held
+at its zero-collective orientation (rotor.pitch_link.horn_orientation) and the rotor speed constant relative to
+inertial space (operating.rotor_speed_reference). Where the readings coincide the results are identical; where
+they differ, closed forms."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+from rotor_testing import variant
+
+import solver_fem
+from cases.constants import GRAVITY_IN_PER_S2
+from cases.schema import Airframe, AirframeMode, ModalAirframe
+from solver_fem.fe.rotations import exp_map
+from solver_fem.fe_rotor import build_fe_rotor
+from solver_fem.pitch_link import PitchLinkGeometry
+from solver_fem.rotor_layout import E_X
+
+FIG3 = "fig03_single_load_path[delta3_deg=-15]"
+FIG7 = "fig07_elastic_rotor"
+DIFFERENCE_STEP = 1e-6
+"""Central differences of the link length in rad: truncation ~1e-12, rounding ~1e-10 of the gradient."""
+COUPLING_DEG = 1e-6
+"""Far below the 2.5 deg the horn's turn with 30 deg of collective makes, far above the differences' error."""
+EXACT = 1e-7
+"""Rigid bodies of exact quadratures on a numerically linearized model (relative step 1e-6, error ~1e-10): a
+closed form missed by a modeling error shows at 1e-3 or more."""
+
+
+def with_link(sc, orientation: str):
+    pitch_link = dataclasses.replace(sc.model.rotor.pitch_link, horn_orientation=orientation)
+    return dataclasses.replace(sc, model=dataclasses.replace(
+        sc.model, rotor=dataclasses.replace(sc.model.rotor, pitch_link=pitch_link)))
+
+
+def numbers(frame: pd.DataFrame) -> pd.DataFrame:
+    """The numeric columns of a result table (its ids and hashes name the model, which differs)."""
+    return frame.select_dtypes("number")
+
+
+def link_length(rotor, collective_rad: float, pitch_rad: float = 0.0, flap_rad: float = 0.0) -> float:
+    """Blade 0's pitch-link length with the swashplate at the commanded collective and the blade at it, then turned
+    nose up by pitch_rad about its pitch axis and flapped up (toward -X, upstream) by flap_rad about the hub
+    center."""
+    rotor.set_collective(collective_rad)
+    state = rotor.pitched_state(collective_rad)
+    horn, swash = rotor.nodes.horns[0], rotor.nodes.swashplate
+    links = rotor.control.links
+    span = rotor.spans[0]
+    turn = exp_map(pitch_rad * -rotor.rotation * span)
+    center = rotor.model.reference_positions[rotor.nodes.hub]
+    point = state.positions[horn] + turn @ state.rotations[horn] @ links.offset_a[0]
+    point = center + exp_map(flap_rad * np.cross(E_X, span)) @ (point - center)
+    end = state.positions[swash] + state.rotations[swash] @ links.offset_b[0]
+    return float(np.linalg.norm(point - end))
+
+
+def effective_delta3_deg(rotor, collective_rad: float) -> float:
+    """atan of the link length's gradient in flap over that in pitch: the pitch-flap coupling, in the sign
+    convention of PitchLinkGeometry.effective_delta3_deg."""
+    h = DIFFERENCE_STEP
+    d_pitch = (link_length(rotor, collective_rad, pitch_rad=h) - link_length(rotor, collective_rad, pitch_rad=-h))
+    d_flap = (link_length(rotor, collective_rad, flap_rad=h) - link_length(rotor, collective_rad, flap_rad=-h))
+    return math.degrees(math.atan(d_flap / d_pitch))
+
+
+@pytest.mark.parametrize("delta3", [-15.0, -45.0])
+def test_the_held_horn_keeps_the_zero_collective_coupling_at_any_collective(delta3):
+    sc = variant(FIG3, rotor=dict(pitch_link=dataclasses.replace(variant(FIG3).model.rotor.pitch_link,
+                                                                  delta3_deg=delta3)))
+    turning = build_fe_rotor(with_link(sc, "turns_with_collective"), airframe="held")
+    held = build_fe_rotor(with_link(sc, "zero_collective"), airframe="held")
+    geometry = PitchLinkGeometry.from_case(sc.model.rotor.pitch_link)
+    for collective_deg in (0.0, 10.0, 30.0):
+        theta = math.radians(collective_deg)
+        length = sc.model.rotor.pitch_link.swashplate_below_hub_in
+        for rotor in (turning, held):     # unstrained at the commanded collective
+            assert link_length(rotor, theta) == pytest.approx(length, rel=1e-14)
+        assert effective_delta3_deg(held, theta) == pytest.approx(delta3, abs=COUPLING_DEG)
+        # the turning horn: the geometry's own coupling (-17.47 deg at 30 deg for delta3 = -15, docs/design.md)
+        assert effective_delta3_deg(turning, theta) == pytest.approx(geometry.effective_delta3_deg(theta),
+                                                                     abs=COUPLING_DEG)
+    assert abs(effective_delta3_deg(turning, math.radians(30.0)) - delta3) > 1.0
+
+
+def test_the_two_horn_readings_give_one_vacuum_result_at_zero_collective():
+    """Rigid (single load path) and elastic (dual) rotors: bit for bit the same results; at 20 deg they differ."""
+    for name in (FIG3, FIG7):
+        sc = variant(name, operating=dict(collective_deg=0.0), speeds=[0.0])
+        sc = dataclasses.replace(sc, model=dataclasses.replace(sc.model, aero=dataclasses.replace(sc.model.aero,
+                                                                                                  loads="none")))
+        turning, held = (solver_fem.analyze(with_link(sc, o)) for o in ("turns_with_collective", "zero_collective"))
+        pd.testing.assert_frame_equal(numbers(turning.eigen), numbers(held.eigen), check_exact=True)
+    sc = variant(FIG3, operating=dict(collective_deg=20.0), speeds=[0.0])
+    sc = dataclasses.replace(sc, model=dataclasses.replace(sc.model, aero=dataclasses.replace(sc.model.aero,
+                                                                                              loads="none")))
+    turning, held = (solver_fem.analyze(with_link(sc, o)) for o in ("turns_with_collective", "zero_collective"))
+    assert not np.allclose(numbers(turning.eigen), numbers(held.eigen), rtol=1e-6, atol=0.0)
+
+
+def test_the_rigid_pylon_does_not_roll_the_shaft_so_both_rotor_speed_readings_agree():
+    shaft, inertial = (variant(FIG3, operating=dict(rotor_speed_reference=r), speeds=[60.0, 140.0])
+                       for r in ("shaft", "inertial"))
+    pd.testing.assert_frame_equal(numbers(solver_fem.analyze(shaft).eigen),
+                                  numbers(solver_fem.analyze(inertial).eigen), check_exact=True)
+
+
+ROLL_HZ = 2.0
+
+
+def rotor_on_a_roll_spring(reference: str):
+    """Fig. 3's rotor, untwisted, at zero collective in vacuum, on one airframe mode that only rolls the shaft
+    about its own axis (1 rad per unit coordinate, unit generalized mass, ROLL_HZ)."""
+    mode = AirframeMode(name="shaft_roll", frequency_hz=ROLL_HZ, x_in=0.0, y_in=0.0, z_in=0.0, theta_x_rad=1.0,
+                        theta_y_rad=0.0, theta_z_rad=0.0)
+    airframe = Airframe(model="modal", modal=ModalAirframe(modes_file="(in the test)", modes=(mode,)))
+    sc = variant(FIG3, speeds=[0.0], rotor=dict(twist_at_75_percent_deg=0.0, twist_rate_deg_per_radius=0.0),
+                 operating=dict(rotor_speed_reference=reference, collective_deg=0.0))
+    m = sc.model
+    return dataclasses.replace(sc, model=dataclasses.replace(m, airframe=airframe,
+                                                             aero=dataclasses.replace(m.aero, loads="none")))
+
+
+def roll_root(result) -> complex:
+    """The root with the largest roll component (every other root's is zero to rounding)."""
+    eigen = result.eigen
+    share = np.hypot(eigen["shape_shaft_roll_re"], eigen["shape_shaft_roll_im"])
+    row = eigen.loc[share.idxmax()]
+    return complex(row["real_per_s"], row["imag_rad_per_s"])
+
+
+def test_a_roll_of_the_shaft_spins_the_rotor_only_when_the_speed_follows_the_shaft():
+    """With the spin following the shaft, the roll carries the rotor's polar inertia J about the shaft:
+    omega^2 = K / (1 + J); held in inertial space, omega^2 = K. Untwisted blades at zero collective have no
+    feathering or flap coupling to the spin, so both are exact. J = N (m R^3 / 3 + I_chord R)."""
+    r = variant(FIG3).model.rotor
+    J = r.blade_count * (r.weight_per_length_lb_per_in / GRAVITY_IN_PER_S2 * r.radius_in**3 / 3.0
+                         + r.section_chord_inertia_lb_s2 * r.radius_in)
+    K = (2.0 * math.pi * ROLL_HZ) ** 2
+    shaft = roll_root(solver_fem.analyze(rotor_on_a_roll_spring("shaft")))
+    inertial = roll_root(solver_fem.analyze(rotor_on_a_roll_spring("inertial")))
+    assert shaft.imag == pytest.approx(math.sqrt(K / (1.0 + J)), rel=EXACT)
+    assert inertial.imag == pytest.approx(math.sqrt(K), rel=EXACT)
+    assert abs(shaft.real) < EXACT * shaft.imag and abs(inertial.real) < EXACT * inertial.imag
