@@ -16,7 +16,7 @@ from compare.runner import SOLVER_MODULES
 
 SUBCASE = "fig03_single_load_path[delta3_deg=-15]"
 RAN = {("baseline", "baseline"), ("A-ROT", "reversed"), ("A-INFLOW", "none"), ("A-PANELS", "cosine"),
-       ("A-TWIST", "per_aero_span")}
+       ("A-TWIST", "per_aero_span"), ("A-LINK", "delta3_frozen")}
 """The alternatives that apply to the rigid pylon (no modal airframe, rigid blades), with the baseline."""
 
 

@@ -1,0 +1,64 @@
+"""Parity under the model options of two readings (assumptions A-LINK and A-OMEGA), with the baseline's tolerances
+and test (test_parity.test_solvers_agree, whose truncation rule applies to the elastic rotor): the pitch horn held
+at its zero-collective orientation on Fig. 3 (rigid pylon, single load path; the largest collectives of the rigid
+rotor, 32 deg at 140 kt) and on the elastic Fig. 7 rotor at the speeds around its crossings; the rotor speed
+constant in inertial space on Fig. 6 (the rigid rotor on the Table 3 wing modes, whose hub rotations about X it
+changes). Measured on the shared two cores under load (load average 7): 42 s (Fig. 3), 36 s (Fig. 7, 5 speeds)
+and 50 s (Fig. 6); the same models take 7-12 s on quiet cores in test_parity."""
+
+import dataclasses
+import sys
+from pathlib import Path
+
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from test_parity import SUBCASES, _at_speeds, _not_truncation_explained  # noqa: E402
+
+from compare.runner import FAILED, SKIPPED, plan, run  # noqa: E402
+from compare.store import outcome_tables  # noqa: E402
+from compare.study import NOT_FOUND, compare_run  # noqa: E402
+from compare.tolerances import FAIL, Tolerances  # noqa: E402
+
+FIG7_SPEEDS_KT = (100.0, 150.0, 170.0, 180.0, 190.0)
+"""Fig. 7 around its regressive-lag and wing-beam crossings (180-190 kt), where the collective is 25-40 deg."""
+
+
+def held_horn(subcase):
+    rotor = subcase.model.rotor
+    pitch_link = dataclasses.replace(rotor.pitch_link, horn_orientation="zero_collective")
+    return dataclasses.replace(subcase, model=dataclasses.replace(
+        subcase.model, rotor=dataclasses.replace(rotor, pitch_link=pitch_link)))
+
+
+def inertial_rotor_speed(subcase):
+    operating = dataclasses.replace(subcase.model.operating, rotor_speed_reference="inertial")
+    return dataclasses.replace(subcase, model=dataclasses.replace(subcase.model, operating=operating))
+
+
+CASES = {
+    "fig03[-15]-held_horn": lambda: held_horn(SUBCASES["fig03_single_load_path[delta3_deg=-15]"]),
+    "fig03[-45]-held_horn": lambda: held_horn(SUBCASES["fig03_single_load_path[delta3_deg=-45]"]),
+    "fig07-held_horn": lambda: held_horn(_at_speeds(SUBCASES["fig07_elastic_rotor"], FIG7_SPEEDS_KT)),
+    "fig06-inertial": lambda: inertial_rotor_speed(
+        SUBCASES["fig06_rigid_rotor_wing[rotor_mass_accounting=remove_lumped_mass]"]),
+}
+SLOW = {"fig03[-45]-held_horn"}
+"""The second delta3 of Fig. 3 repeats the rigid-pylon check: in the slow set."""
+
+
+@pytest.mark.parametrize("name", [pytest.param(n, marks=[pytest.mark.slow] if n in SLOW else []) for n in CASES])
+def test_solvers_agree_under_the_reading(name, parity_cache, parity_executor):
+    subcase = CASES[name]()
+    outcomes = run(plan([subcase], ["modal", "fem"]), executor=parity_executor, cache=parity_cache, progress=False)
+    assert not [o for o in outcomes if o.status in (FAILED, SKIPPED)], [o.reason for o in outcomes]
+    comparison = compare_run(outcome_tables(outcomes, {subcase.id: subcase}), Tolerances())
+    summary = comparison.summary.iloc[0]
+    assert summary["modal_status"] != NOT_FOUND and summary["fem_status"] != NOT_FOUND
+    differences = comparison.differences
+    assert not differences.empty
+    failing = differences[differences["verdict"] == FAIL]
+    if not failing.empty and subcase.model.rotor.blade_model == "elastic":
+        failing = _not_truncation_explained(subcase, outcomes, failing, differences, parity_executor, parity_cache)
+    detail = failing[["mode_label", "speed_kt", "quantity", "modal", "fem", "difference", "tolerance"]].head(12)
+    assert failing.empty, f"{len(failing)} of {len(differences)} comparisons outside tolerance:\n{detail.to_string()}"
