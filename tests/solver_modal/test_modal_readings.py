@@ -148,3 +148,19 @@ def test_a_roll_of_the_shaft_spins_the_rotor_only_when_the_speed_follows_the_sha
     assert shaft.imag == pytest.approx(math.sqrt(K / (1.0 + J)), rel=EXACT)
     assert inertial.imag == pytest.approx(math.sqrt(K), rel=EXACT)
     assert abs(shaft.real) < EXACT * shaft.imag and abs(inertial.real) < EXACT * inertial.imag
+
+
+def test_the_inertial_rotor_speed_is_the_shaft_reading_on_modes_without_their_hub_roll():
+    """docs/design.md "Rotor speed": the airframe's own mass and stiffness are the modes' either way, so on the
+    Table 3 modes the reading is, bit for bit, the baseline with each mode's hub rotation about X removed."""
+    sc = variant(subcase("fig06_rigid_rotor_wing[rotor_mass_accounting=remove_lumped_mass]"),
+                 speeds_kt=[100.0, 160.0])
+    modal = sc.model.airframe.modal
+    assert any(m.theta_x_rad != 0.0 for m in modal.modes)
+    no_roll = tuple(dataclasses.replace(m, theta_x_rad=0.0) for m in modal.modes)
+    rolled_out = variant(sc, airframe=dict(modal=dataclasses.replace(modal, modes=no_roll)))
+    inertial = with_speed_reference(sc, "inertial")
+    pd.testing.assert_frame_equal(numbers(solver_modal.analyze(inertial).eigen),
+                                  numbers(solver_modal.analyze(rolled_out).eigen), check_exact=True)
+    assert not np.allclose(numbers(solver_modal.analyze(sc).eigen), numbers(solver_modal.analyze(inertial).eigen),
+                           rtol=1e-6, atol=0.0)
