@@ -88,6 +88,21 @@ def test_the_held_horn_keeps_the_zero_collective_coupling_at_any_collective(delt
     assert abs(effective_delta3_deg(turning, math.radians(30.0)) - delta3) > 1.0
 
 
+def test_the_held_horn_mirrors_with_the_rotation():
+    """docs/design.md: in axial flow the reversed rotor is the mirror image, eigenvalues unchanged; the held
+    horn's built-in rotation turns nose up about -s times the span, so a sign slip there would show (140 kt:
+    32 deg of collective)."""
+    sc = with_link(variant(FIG3, speeds=[140.0]), "zero_collective")
+    eigen = [solver_fem.analyze(variant_rotation(sc, s)).eigen for s in (1, -1)]
+    roots = [np.sort_complex(e["real_per_s"].to_numpy() + 1j * e["imag_rad_per_s"].to_numpy()) for e in eigen]
+    np.testing.assert_allclose(roots[1], roots[0], rtol=EXACT, atol=0.0)
+
+
+def variant_rotation(sc, rotation: int):
+    return dataclasses.replace(sc, model=dataclasses.replace(
+        sc.model, rotor=dataclasses.replace(sc.model.rotor, rotation=rotation)))
+
+
 def test_the_two_horn_readings_give_one_vacuum_result_at_zero_collective():
     """Rigid (single load path) and elastic (dual) rotors: bit for bit the same results; at 20 deg they differ."""
     for name in (FIG3, FIG7):
