@@ -72,28 +72,30 @@ def _tolerances(args: argparse.Namespace) -> Tolerances:
                       paper_band_kt=args.paper_band_kt, paper_band_approximate_kt=args.paper_band_approximate_kt)
 
 
-REFINED_TABLE = "refined_modal"
-"""The eigen rows of solver_modal's refined runs (compare.truncation) in an output directory, so that `whirlpair
+REFINED_TABLE = "refined"
+"""The eigen rows of the refined runs (compare.truncation) in an output directory, both solvers', so that `whirlpair
 report` forms the same parity verdicts without running a solver."""
 
 
 def _refined_runs(args: argparse.Namespace, staging: Staging):
-    """compare.study.Refine for compare and reproduce: solver_modal's refined runs of the sub-cases asked for,
-    through the runner and the cache, their eigen rows also written to the staging directory."""
-    from .truncation import MODAL, refined_modal
+    """compare.study.Refine for compare and reproduce: the refined sub-cases run through the runner and the cache,
+    their eigen rows also written to the staging directory."""
+    import pandas as pd
 
-    def refine(subcases: list[SubCase]):
-        refined = [refined_modal(s) for s in subcases]
-        print(f"truncation check: solver_modal's refined basis on {len(refined)} elastic sub-cases with "
-              "differences outside tolerance")
+    kept = []
+
+    def refine(solver: str, refined: list[SubCase]):
+        what = {"modal": "solver_modal's refined basis and C(k)", "fem": "solver_fem's refined C(k)"}[solver]
+        print(f"discretization check: {what} on {len(refined)} elastic sub-cases with differences outside tolerance")
         with executor_for(args) as executor:
-            outcomes = run(plan(refined, [MODAL]), executor=executor, workers=args.workers, cache=cache_for(args))
+            outcomes = run(plan(refined, [solver]), executor=executor, workers=args.workers, cache=cache_for(args))
         for o in outcomes:
             if o.status not in HAS_RESULTS:
-                print(f"warning: refined solver_modal run of {o.subcase_id} {o.status}: {o.reason}; its differences "
+                print(f"warning: refined {solver} run of {o.subcase_id} {o.status}: {o.reason}; its differences "
                       "stay unexplained", file=sys.stderr)
         tables = outcome_tables(outcomes, {s.id: s for s in refined})
-        write_table(tables.eigen, staging.path, REFINED_TABLE, provenance(tables.runs))
+        kept.append(tables.eigen)
+        write_table(pd.concat(kept, ignore_index=True), staging.path, REFINED_TABLE, provenance(tables.runs))
         return tables.eigen
 
     return refine
@@ -105,16 +107,17 @@ def _stored_refined(run_dir: Path, staging: Staging):
 
     path = Path(run_dir) / f"{REFINED_TABLE}.parquet"
     stored = pd.read_parquet(path) if path.is_file() else pd.DataFrame()
+    if not stored.empty:
+        write_table(stored, staging.path, REFINED_TABLE)
 
-    def refine(subcases: list[SubCase]):
-        missing = [s.id for s in subcases if stored.empty or s.id not in set(stored["subcase_id"])]
+    def refine(solver: str, refined: list[SubCase]):
+        mine = stored[stored["solver"] == solver] if not stored.empty else stored
+        missing = [s.id for s in refined if mine.empty or s.id not in set(mine["subcase_id"])]
         if missing:
-            print(f"note: {run_dir} holds no refined solver_modal run of {len(missing)} sub-cases with differences "
+            print(f"note: {run_dir} holds no refined {solver} run of {len(missing)} sub-cases with differences "
                   f"outside tolerance ({', '.join(missing[:3])}{', ...' if len(missing) > 3 else ''}): their "
                   "differences stay unexplained (`whirlpair compare` runs them)", file=sys.stderr)
-        if not stored.empty:
-            write_table(stored, staging.path, REFINED_TABLE)
-        return stored
+        return mine
 
     return refine
 

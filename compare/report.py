@@ -148,9 +148,9 @@ def summary_view(summary: pd.DataFrame, notes: dict[str, int] | None = None) -> 
             for m, s, v, r in zip(view[f"{solver}_lowest_mode"], view[f"{solver}_lowest_status"],
                                   view[f"{solver}_lowest_kt"], view[f"{solver}_run"])]
     view["flutter_difference_kt"] = view["flutter_difference_kt"].map(lambda v: _number(v, 1))
-    if "truncation_explained" in view:   # how many of the failing comparisons the modal truncation explains
-        view["parity_verdict"] = [f"{v} ({n} by truncation)" if n else v
-                                  for v, n in zip(view["parity_verdict"], view["truncation_explained"])]
+    if "truncation_explained" in view:   # how many of the failing comparisons refining a discretization explains
+        refined = view["truncation_explained"] + view["realization_explained"]
+        view["parity_verdict"] = [f"{v} ({n} refined)" if n else v for v, n in zip(view["parity_verdict"], refined)]
     columns = summary_columns(solvers)
     return view[list(columns)].rename(columns=columns)
 

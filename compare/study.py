@@ -30,10 +30,11 @@ DEFAULT_SOLVERS = ("modal", "fem")
 """The pair `whirlpair compare` runs when no --solvers is given; a run of one solver is reported beside it."""
 OUTPUT_TABLES = ("eigen", "trim", "flutter", "differences", "summary", "dropped", "trends", "campbell")
 EXPLAINED_BY = "explained_by"
-"""Column of the differences table: 'truncation' on a failing comparison that solver_modal's refined run
-explains (compare.truncation), else empty."""
-Refine = Callable[[list[SubCase]], pd.DataFrame]
-"""Sub-cases -> the eigen rows of solver_modal's refined run of each (compare.truncation.refined_modal)."""
+"""Column of the differences table: on a failing comparison that refining the discretizations explains
+(compare.truncation), 'truncation' (solver_modal's basis and C(k)) or 'aero_realization' (both solvers' C(k));
+else empty."""
+Refine = Callable[[str, list[SubCase]], pd.DataFrame]
+"""(solver, refined sub-cases) -> that solver's eigen rows of each (compare.truncation: refined_modal, refined_fem)."""
 NOT_FOUND = "not_found"
 """Status of the followed mode in a solver that has results but no mode of that label."""
 
@@ -105,8 +106,8 @@ def compare_run(tables: RunTables, tolerances: Tolerances = Tolerances(), solver
                 baseline: str | None = None, refine: Refine | None = None) -> Comparison:
     """Analyze a run: ``solvers`` (default: those of the run) against ``baseline`` (default: the first).
 
-    ``refine`` (sub-cases -> eigen rows of solver_modal's refined run of each) lets the elastic sub-cases' failing
-    modal/FE comparisons be tested for truncation (compare.truncation); without it they stay failures."""
+    ``refine`` (Refine: runs refined sub-cases) lets the elastic sub-cases' failing modal/FE comparisons be tested
+    for discretization (compare.truncation); without it they stay failures."""
     runs = tables.runs
     solvers = reported_solvers(runs, solvers, baseline)
     cases: dict[str, Case] = {}
@@ -152,15 +153,20 @@ def compare_run(tables: RunTables, tolerances: Tolerances = Tolerances(), solver
 
 def _explain_truncation(rows_of: dict[str, list[dict]], subcases: dict, eigen: pd.DataFrame, refine: Refine,
                         tolerances: Tolerances, baseline: str) -> None:
-    """Mark the failing rows that solver_modal's refined run explains (compare.truncation) with EXPLAINED_BY."""
+    """Mark the failing rows that refining the discretizations explains (compare.truncation) with EXPLAINED_BY:
+    'truncation' where solver_modal's refined run does, 'aero_realization' where, with unsteady aerodynamics,
+    that and solver_fem's refined C(k) at the row's airspeed together do."""
     failing = {sub_id: [r for r in rows if r["verdict"] == FAIL and truncation.applies(subcases[sub_id], r)]
                for sub_id, rows in rows_of.items()}
     failing = {sub_id: rows for sub_id, rows in failing.items() if rows}
     if not failing:
         return
-    refined = refine([subcases[sub_id] for sub_id in failing])
+    refined = refine(truncation.MODAL, [truncation.refined_modal(subcases[sub_id]) for sub_id in failing])
+    left: dict[str, list[dict]] = {}
+    modal_of = {}
     for sub_id, rows in failing.items():
         modal = _eigen_of(refined, sub_id, truncation.MODAL) if not refined.empty else pd.DataFrame()
+        modal_of[sub_id] = modal
         if modal.empty:
             continue                                     # no refined run: nothing is explained
         own = {truncation.MODAL: modal, truncation.FEM: _eigen_of(eigen, sub_id, truncation.FEM)}
@@ -170,6 +176,18 @@ def _explain_truncation(rows_of: dict[str, list[dict]], subcases: dict, eigen: p
         for row, answer in zip(rows, truncation.explained(rows, rows_of[sub_id], modal, refined_rows)):
             if answer:
                 row[EXPLAINED_BY] = "truncation"
+            elif row["quantity"] != "flutter_speed" and truncation.realization_applies(subcases[sub_id]):
+                left.setdefault(sub_id, []).append(row)
+    if not left:
+        return
+    speeds = {sub_id: sorted({r["speed_kt"] for r in rows}) for sub_id, rows in left.items()}
+    fem = refine(truncation.FEM, [truncation.refined_fem(subcases[sub_id], speeds[sub_id]) for sub_id in left])
+    for sub_id, rows in left.items():
+        fem_rows = _eigen_of(fem, sub_id, truncation.FEM) if not fem.empty else pd.DataFrame()
+        for row, answer in zip(rows, truncation.explained_by_realization(rows, rows_of[sub_id], modal_of[sub_id],
+                                                                       fem_rows)):
+            if answer:
+                row[EXPLAINED_BY] = "aero_realization"
 
 
 def _eigen_of(eigen: pd.DataFrame, subcase_id: str, solver: str) -> pd.DataFrame:
@@ -301,6 +319,8 @@ def _summary_row(case: Case, analysis: SubcaseAnalysis, runs: pd.DataFrame, diff
     row["flutter_verdict"] = (FAIL if FAIL in verdicts else PASS) if verdicts else NOT_APPLICABLE
     row["failed_comparisons"] = sum(r["verdict"] == FAIL for r in differences)
     row["truncation_explained"] = sum(r["verdict"] == FAIL and r[EXPLAINED_BY] == "truncation" for r in differences)
+    row["realization_explained"] = sum(r["verdict"] == FAIL and r[EXPLAINED_BY] == "aero_realization"
+                                       for r in differences)
     row["parity_verdict"] = _parity(analysis, solvers[0], analysis.solvers, found, label, differences)
     for solver in solvers[1:] if len(solvers) > 2 else ():  # beyond a pair, each solver's own parity with the baseline
         mine = [r for r in differences if r["solver"] == solver]

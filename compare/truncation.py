@@ -43,6 +43,14 @@ realizations' error is a discretization of the same function, like the modal tru
 regressive lag at 200 kt (56 % critical): modal 56.713, FE 56.406 %; refined basis 56.631, refined basis and 6
 states 56.540 (the distance to FE 0.31 -> 0.22 -> 0.13 points)."""
 
+REFINED_FEM_AERO = dict(aero_lag_states=6)
+"""solver_fem's most accurate C(k) realization (6 Wagner lags, error 0.0003), for the second test below. A heavily
+damped root evaluates the realized C(s) far from the imaginary axis, where both solvers' fits (each made on
+harmonic motion) scatter: on Fig. 3's rigid rotor with unsteady aerodynamics at delta3 -45 deg, 100 kt, the
+gimbal regressive root (-31.4 + 31.5i, 70 % critical) moves 1.4-3.3 % of its magnitude from one state count to the
+next in both solvers (modal 2-6 states: imag 29.49, 32.69, 31.29, 32.01, 31.61; FE 2, 4, 5, 6 lags: 29.65, 31.27,
+31.93, 31.65); with 6 in both the two lie 0.06 apart (modal 4 / FE 5: 0.64)."""
+
 TRUNCATION_SHRINK = 0.6
 """Largest ratio (refined distance / original distance to the FE root) that counts as truncation-explained.
 Refinement to 19 modes brought the Fig. 7 differences to 0.10-0.48 of their size (24 modes: 0.10-0.38); a
@@ -52,6 +60,19 @@ difference that refinement does not cut by 40 % is not convergence toward the FE
 def applies(subcase: SubCase, row: dict) -> bool:
     """Whether a difference row is one the rule can explain: the (modal, fem) pair on elastic blades."""
     return subcase.model.rotor.blade_model == "elastic" and {row["solver"], row["baseline"]} == {MODAL, FEM}
+
+
+def realization_applies(subcase: SubCase) -> bool:
+    """Whether the second test can apply: unsteady aerodynamics, whose C(k) both solvers realize."""
+    return subcase.model.aero.unsteady_model == "thin_airfoil"
+
+
+def refined_fem(subcase: SubCase, speeds_kt) -> SubCase:
+    """The sub-case at the given airspeeds with solver_fem's most accurate C(k) realization (REFINED_FEM_AERO)."""
+    fem = dataclasses.replace(subcase.numerics.fem, **REFINED_FEM_AERO)
+    operating = dataclasses.replace(subcase.model.operating, speeds_kt=tuple(speeds_kt))
+    return dataclasses.replace(subcase, numerics=dataclasses.replace(subcase.numerics, fem=fem),
+                               model=dataclasses.replace(subcase.model, operating=operating))
 
 
 def refined_modal(subcase: SubCase) -> SubCase:
@@ -92,4 +113,35 @@ def explained(failing: list[dict], rows: list[dict], refined_eigen: pd.DataFrame
         roots = at_speed["real_per_s"].to_numpy() + 1j * at_speed["imag_rad_per_s"].to_numpy()
         closest = float(np.min(np.abs(roots - fem_root))) if len(roots) else math.inf
         answers.append(bool(np.isfinite(fem_root) and closest <= TRUNCATION_SHRINK * original))
+    return answers
+
+
+def _roots_at(eigen: pd.DataFrame, speed_kt: float) -> np.ndarray:
+    at_speed = eigen[eigen["speed_kt"] == speed_kt] if not eigen.empty else eigen
+    return at_speed["real_per_s"].to_numpy() + 1j * at_speed["imag_rad_per_s"].to_numpy() if len(at_speed) \
+        else np.zeros(0, dtype=complex)
+
+
+def explained_by_realization(failing: list[dict], rows: list[dict], refined_modal_eigen: pd.DataFrame,
+                             refined_fem_eigen: pd.DataFrame) -> list[bool]:
+    """The second test, for the root rows the first leaves (flutter speeds need whole sweeps and stay as they
+    are): with both solvers' C(k) refined (REFINED_MODAL_AERO with the refined basis, REFINED_FEM_AERO), the refined
+    FE root nearest the FE root and the refined modal root nearest that lie within TRUNCATION_SHRINK of the
+    original modal-FE distance. Both realizations are discretizations of one function; a difference that refining
+    both removes is theirs, not the formulations'."""
+    pairs = {(r["mode_label"], r["speed_kt"], r["quantity"]): r for r in rows if r["quantity"] != "flutter_speed"}
+    answers = []
+    for row in failing:
+        if row["quantity"] == "flutter_speed":
+            answers.append(False)
+            continue
+        value = {q: pairs[(row["mode_label"], row["speed_kt"], q)] for q in ("frequency", "damping")}
+        fem_root = root(value["frequency"][FEM], value["damping"][FEM])
+        original = abs(root(value["frequency"][MODAL], value["damping"][MODAL]) - fem_root)
+        fem_roots, modal_roots = (_roots_at(e, row["speed_kt"]) for e in (refined_fem_eigen, refined_modal_eigen))
+        if not (np.isfinite(fem_root) and fem_roots.size and modal_roots.size):
+            answers.append(False)
+            continue
+        fem_refined = fem_roots[np.argmin(np.abs(fem_roots - fem_root))]
+        answers.append(bool(np.min(np.abs(modal_roots - fem_refined)) <= TRUNCATION_SHRINK * original))
     return answers

@@ -78,9 +78,25 @@ def test_report_reads_the_refined_runs_its_directory_holds_and_names_the_missing
     write_table(stored, tmp_path, REFINED_TABLE)
     staging = Staging(tmp_path / "out", force=False, command="report")
     try:
-        rows = _stored_refined(tmp_path, staging)([elastic, other])
+        rows = _stored_refined(tmp_path, staging)("modal", [elastic, other])
         assert rows.equals(stored) and (staging.path / f"{REFINED_TABLE}.parquet").is_file()   # kept in the output
     finally:
         staging.discard()
     note = capsys.readouterr().err
-    assert "no refined solver_modal run of 1 sub-cases" in note and other.id in note and elastic.id not in note
+    assert "no refined modal run of 1 sub-cases" in note and other.id in note and elastic.id not in note
+
+
+def test_a_root_difference_both_refined_realizations_remove_is_explained_by_them():
+    # Fig. 16 (delta3 -45 deg), 120 kt, gimbal regressive (measured): modal -46.350+37.144i, FE -47.744+41.098i;
+    # refined modal -45.090+38.980i (0.81 of the distance: not truncation), FE with 6 lags -44.862+39.369i: the
+    # refined pair 0.45 apart, 0.11 of the original
+    from compare.truncation import explained_by_realization
+
+    modal, fem = complex(-46.350, 37.144), complex(-47.744, 41.098)
+    as_row = [(z.imag / (2 * math.pi), 100 * -z.real / abs(z)) for z in (modal, fem)]
+    rows = _pair(120.0, modal=as_row[0], fem=as_row[1], mode="gimbal_regressive")
+    refined_modal, refined_fem = _eigen(120.0, complex(-45.090, 38.980)), _eigen(120.0, complex(-44.862, 39.369), 5j)
+    assert explained_by_realization([rows[0]], rows, refined_modal, refined_fem) == [True]
+    far_fem = _eigen(120.0, complex(-47.0, 41.5))         # the FE realization did not move toward the modal root
+    assert explained_by_realization([rows[0]], rows, refined_modal, far_fem) == [False]
+    assert explained_by_realization([rows[0]], rows, refined_modal, _eigen(110.0, fem)) == [False]

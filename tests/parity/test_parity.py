@@ -32,7 +32,6 @@ from compare.runner import FAILED, SKIPPED, plan, run
 from compare.store import outcome_tables
 from compare.study import EXPLAINED_BY, NOT_FOUND, compare_run
 from compare.tolerances import FAIL, Tolerances
-from compare.truncation import refined_modal
 
 REPRESENTATIVE = {
     "fig03_single_load_path[delta3_deg=-15]",
@@ -93,18 +92,24 @@ def test_solvers_agree(subcase_id, representative, parity_cache, parity_executor
     subcase = SUBCASES[subcase_id]
     if representative and subcase_id in REPRESENTATIVE_SPEEDS_KT:
         subcase = _at_speeds(subcase, REPRESENTATIVE_SPEEDS_KT[subcase_id])
-    outcomes = run(plan([subcase], ["modal", "fem"]), executor=parity_executor, cache=parity_cache, progress=False)
+    assert_parity(subcase, parity_executor, parity_cache)
+
+
+def assert_parity(subcase, executor, cache):
+    """Both solvers run the sub-case (skipped with the reason where one cannot), have the followed mode, and agree
+    on every matched root and flutter speed, or differ only where solver_modal's truncation explains it
+    (compare.truncation: the report's parity verdict is the same rule)."""
+    outcomes = run(plan([subcase], ["modal", "fem"]), executor=executor, cache=cache, progress=False)
     crashed = [f"{o.solver}: {o.reason}" for o in outcomes if o.status == FAILED]
     assert not crashed, "solver failed: " + "; ".join(crashed)
     skipped = [f"{o.solver}: {o.reason}" for o in outcomes if o.status == SKIPPED]
     if skipped:
         pytest.skip("not comparable yet: " + "; ".join(skipped))
 
-    def refine(subcases):  # solver_modal's refined runs for compare.truncation
-        refined = run(plan([refined_modal(s) for s in subcases], ["modal"]), executor=parity_executor,
-                      cache=parity_cache, progress=False)
-        assert all(o.status not in (FAILED, SKIPPED) for o in refined), [o.reason for o in refined]
-        return outcome_tables(refined, {s.id: s for s in subcases}).eigen
+    def refine(solver, refined):  # the refined runs compare.truncation asks for
+        outcomes = run(plan(refined, [solver]), executor=executor, cache=cache, progress=False)
+        assert all(o.status not in (FAILED, SKIPPED) for o in outcomes), [o.reason for o in outcomes]
+        return outcome_tables(outcomes, {s.id: s for s in refined}).eigen
 
     comparison = compare_run(outcome_tables(outcomes, {subcase.id: subcase}), Tolerances(), refine=refine)
     summary = comparison.summary.iloc[0]
@@ -116,5 +121,5 @@ def test_solvers_agree(subcase_id, representative, parity_cache, parity_executor
     failing = differences[(differences["verdict"] == FAIL) & (differences[EXPLAINED_BY] == "")]
     detail = failing[["mode_label", "speed_kt", "quantity", "modal", "fem", "difference", "tolerance"]].head(12)
     assert failing.empty, f"{len(failing)} of {len(differences)} comparisons outside tolerance and not explained by " \
-        f"the modal truncation:\n{detail.to_string()}"
+        f"refining the discretizations:\n{detail.to_string()}"
     assert summary["parity_verdict"] == "pass"     # the report's verdict is the same rule

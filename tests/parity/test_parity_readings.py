@@ -13,12 +13,7 @@ from pathlib import Path
 import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from test_parity import SUBCASES, _at_speeds, _not_truncation_explained  # noqa: E402
-
-from compare.runner import FAILED, SKIPPED, plan, run  # noqa: E402
-from compare.store import outcome_tables  # noqa: E402
-from compare.study import NOT_FOUND, compare_run  # noqa: E402
-from compare.tolerances import FAIL, Tolerances  # noqa: E402
+from test_parity import SUBCASES, _at_speeds, assert_parity  # noqa: E402
 
 FIG7_SPEEDS_KT = (100.0, 150.0, 170.0, 180.0, 190.0)
 """Fig. 7 around its regressive-lag and wing-beam crossings (180-190 kt), where the collective is 25-40 deg."""
@@ -49,16 +44,4 @@ SLOW = {"fig03[-45]-held_horn"}
 
 @pytest.mark.parametrize("name", [pytest.param(n, marks=[pytest.mark.slow] if n in SLOW else []) for n in CASES])
 def test_solvers_agree_under_the_reading(name, parity_cache, parity_executor):
-    subcase = CASES[name]()
-    outcomes = run(plan([subcase], ["modal", "fem"]), executor=parity_executor, cache=parity_cache, progress=False)
-    assert not [o for o in outcomes if o.status in (FAILED, SKIPPED)], [o.reason for o in outcomes]
-    comparison = compare_run(outcome_tables(outcomes, {subcase.id: subcase}), Tolerances())
-    summary = comparison.summary.iloc[0]
-    assert summary["modal_status"] != NOT_FOUND and summary["fem_status"] != NOT_FOUND
-    differences = comparison.differences
-    assert not differences.empty
-    failing = differences[differences["verdict"] == FAIL]
-    if not failing.empty and subcase.model.rotor.blade_model == "elastic":
-        failing = _not_truncation_explained(subcase, outcomes, failing, differences, parity_executor, parity_cache)
-    detail = failing[["mode_label", "speed_kt", "quantity", "modal", "fem", "difference", "tolerance"]].head(12)
-    assert failing.empty, f"{len(failing)} of {len(differences)} comparisons outside tolerance:\n{detail.to_string()}"
+    assert_parity(CASES[name](), parity_executor, parity_cache)
