@@ -1,5 +1,5 @@
-"""Truncation-explained differences: which of solver_modal's differences from solver_fem refining its
-discretization removes.
+"""Discretization-explained differences: which of solver_modal's differences from solver_fem refining the
+discretizations removes (solver_modal's modal truncation and C(k); with unsteady aerodynamics both C(k)s).
 
 solver_modal keeps the paper's CAMRAD II blade modes (3 flap, 2 lag, 1 torsion) and a 4-state C(k);
 solver_fem keeps every beam DOF and 5 Wagner lags. Where that truncation causes a difference outside
@@ -7,7 +7,9 @@ tolerance, refining the modal basis moves the modal root onto the FE root; a dif
 convention stays where it is. So on an elastic sub-case a failing comparison of the pair (modal, fem) counts
 as explained when, with REFINED_MODAL_BASIS (and, with unsteady aerodynamics, REFINED_MODAL_AERO), the modal
 root nearest the FE root lies within TRUNCATION_SHRINK of the original distance (eigenvalues in the complex
-plane), or, for a flutter speed, the refined modal flutter speed of the same mode does.
+plane), or, for a flutter speed, the refined modal flutter speed of the same mode does. With unsteady
+aerodynamics a root row the first test leaves is tested again with solver_fem's C(k) refined too
+(``explained_by_realization``, REFINED_FEM_AERO).
 
 Measured on Fig. 7 with 8/6/5 modes: the heavily damped (94 %) gimbal regressive root, whose damped frequency
 differs 3.5 % (1.031 vs 1.069 Hz at 30 kt; at that damping a 0.4-point damping change moves the damped
