@@ -4,13 +4,14 @@ differences, summary."""
 from __future__ import annotations
 
 import json
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
+from cases.hashing import model_hash
 from cases.loader import Case, SubCase, load_case
 from cases.results import write_table
 
@@ -103,18 +104,21 @@ def reported_solvers(runs: pd.DataFrame, solvers: Sequence[str] | None = None,
 
 
 def compare_run(tables: RunTables, tolerances: Tolerances = Tolerances(), solvers: Sequence[str] | None = None,
-                baseline: str | None = None, refine: Refine | None = None) -> Comparison:
+                baseline: str | None = None, refine: Refine | None = None,
+                ran: Mapping[str, SubCase] | None = None) -> Comparison:
     """Analyze a run: ``solvers`` (default: those of the run) against ``baseline`` (default: the first).
 
     ``refine`` (Refine: runs refined sub-cases) lets the elastic sub-cases' failing modal/FE comparisons be tested
-    for discretization (compare.truncation); without it they stay failures."""
+    for discretization (compare.truncation); without it they stay failures. ``ran``: the sub-cases as run, where
+    they are not their case files' own (a variant of a paper sub-case under its id); only a sub-case whose model
+    is the one run (its model hash) is refined."""
     runs = tables.runs
     solvers = reported_solvers(runs, solvers, baseline)
     cases: dict[str, Case] = {}
     for path in dict.fromkeys(runs["case_path"]):
         case = load_case(Path(path))
         cases[case.id] = case
-    subcases = {s.id: s for case in cases.values() for s in case.subcases}
+    subcases = {s.id: s for case in cases.values() for s in case.subcases} | dict(ran or {})
     analyses: dict[str, SubcaseAnalysis] = {}
     eigen_parts = []
     for subcase_id in dict.fromkeys(runs["subcase_id"]):
@@ -129,7 +133,9 @@ def compare_run(tables: RunTables, tolerances: Tolerances = Tolerances(), solver
         for row in rows:
             row[EXPLAINED_BY] = ""
     if refine is not None:
-        _explain_truncation(rows_of, subcases, tables.eigen, refine, tolerances, solvers[0])
+        hashes = dict(zip(runs["subcase_id"], runs["model_hash"]))
+        same = {sub_id: rows for sub_id, rows in rows_of.items() if model_hash(subcases[sub_id]) == hashes[sub_id]}
+        _explain_truncation(same, subcases, tables.eigen, refine, tolerances, solvers[0])
     flutter_rows, difference, summary = [], [], []
     for case in cases.values():
         members = [s for s in case.subcases if s.id in analyses]

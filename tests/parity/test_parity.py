@@ -111,7 +111,8 @@ def assert_parity(subcase, executor, cache):
         assert all(o.status not in (FAILED, SKIPPED) for o in outcomes), [o.reason for o in outcomes]
         return outcome_tables(outcomes, {s.id: s for s in refined}).eigen
 
-    comparison = compare_run(outcome_tables(outcomes, {subcase.id: subcase}), Tolerances(), refine=refine)
+    comparison = compare_run(outcome_tables(outcomes, {subcase.id: subcase}), Tolerances(), refine=refine,
+                             ran={subcase.id: subcase})
     summary = comparison.summary.iloc[0]
     followed = summary["followed_mode"]
     assert summary["modal_status"] != NOT_FOUND and summary["fem_status"] != NOT_FOUND, \
