@@ -85,7 +85,7 @@ def _refined_runs(args: argparse.Namespace, staging: Staging):
     kept = []
 
     def refine(solver: str, refined: list[SubCase]):
-        what = {"modal": "solver_modal's refined basis and C(k)", "fem": "solver_fem's refined C(k)"}[solver]
+        what = {"modal": "the refined basis and C(k) of solver_modal", "fem": "the refined C(k) of solver_fem"}[solver]
         print(f"discretization check: {what} on {len(refined)} elastic sub-cases with differences outside tolerance")
         with executor_for(args) as executor:
             outcomes = run(plan(refined, [solver]), executor=executor, workers=args.workers, cache=cache_for(args))

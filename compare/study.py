@@ -327,6 +327,7 @@ def _summary_row(case: Case, analysis: SubcaseAnalysis, runs: pd.DataFrame, diff
     row["truncation_explained"] = sum(r["verdict"] == FAIL and r[EXPLAINED_BY] == "truncation" for r in differences)
     row["realization_explained"] = sum(r["verdict"] == FAIL and r[EXPLAINED_BY] == "aero_realization"
                                        for r in differences)
+    row["unmatched_low_roots"] = unmatched_low_roots(analysis, analysis.solvers)
     row["parity_verdict"] = _parity(analysis, solvers[0], analysis.solvers, found, label, differences)
     for solver in solvers[1:] if len(solvers) > 2 else ():  # beyond a pair, each solver's own parity with the baseline
         mine = [r for r in differences if r["solver"] == solver]
@@ -338,15 +339,40 @@ def _summary_row(case: Case, analysis: SubcaseAnalysis, runs: pd.DataFrame, diff
     return row
 
 
+LOW_BAND_PER_REV = 2.0
+"""The band every solver must resolve alike: below 2/rev lie the airframe modes and the rotor's first flap, lag
+and gimbal modes in the fixed frame, which whirl flutter is made of. A root there that one solver has and the
+other lacks is a lost or spurious mode, and fails parity (before this rule solver_modal dropped its gimbal
+regressive root at delta3 -45 deg unseen; over the 54 paper sub-cases it now finds one such root: Fig. 15 at
+975 lb/in, the 98-99 %-damped gimbal regressive, which the two solvers' labels split)."""
+
+
+def unmatched_low_roots(analysis: SubcaseAnalysis, solvers: Sequence[str]) -> int:
+    """Roots below LOW_BAND_PER_REV of a mode only one of ``solvers`` has (solvers whose results only name
+    their modes, an imported curve table, are left out: they give a few modes by design)."""
+    shaped = [s for s in solvers if s in analysis.solvers and s not in analysis.given_labels]
+    if len(shaped) < 2:
+        return 0
+    limit_hz = LOW_BAND_PER_REV * analysis.subcase.model.operating.rotor_speed_rpm / 60.0
+    count = 0
+    for mode in analysis.modes:
+        have = [s for s in shaped if s in mode.track]
+        if len(have) == 1:
+            count += int(np.sum(analysis.series(mode, have[0])[1] < limit_hz))
+    return count
+
+
 def _parity(analysis: SubcaseAnalysis, baseline: str, solvers: Sequence[str], found: dict, label: str | None,
             differences: list[dict]) -> str:
-    """Parity of ``solvers`` with the baseline: every comparison passes or is explained (by the modal truncation)
-    and each has the followed mode."""
+    """Parity of ``solvers`` with the baseline: every comparison passes or is explained (compare.truncation), each
+    has the followed mode, and below 2/rev no solver has a root the other lacks."""
     present = [s for s in solvers if s in analysis.solvers]
     if analysis.baseline != baseline or len(present) < 2:
         return NOT_APPLICABLE
     if label and any(found[s].status == NOT_FOUND for s in present):
         return FAIL  # the solvers ran, but one of them has no mode by the name the paper follows
+    if unmatched_low_roots(analysis, present):
+        return FAIL
     return FAIL if any(r["verdict"] == FAIL and not r[EXPLAINED_BY] for r in differences) else PASS
 
 

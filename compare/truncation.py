@@ -46,7 +46,7 @@ regressive lag at 200 kt (56 % critical): modal 56.713, FE 56.406 %; refined bas
 states 56.540 (the distance to FE 0.31 -> 0.22 -> 0.13 points)."""
 
 REFINED_FEM_AERO = dict(aero_lag_states=6)
-"""solver_fem's most accurate C(k) realization (6 Wagner lags, error 0.0003), for the second test below. A heavily
+"""The most accurate C(k) realization of solver_fem (6 Wagner lags, error 0.0003), for the second test. A heavily
 damped root evaluates the realized C(s) far from the imaginary axis, where both solvers' fits (each made on
 harmonic motion) scatter: on Fig. 3's rigid rotor with unsteady aerodynamics at delta3 -45 deg, 100 kt, the
 gimbal regressive root (-31.4 + 31.5i, 70 % critical) moves 1.4-3.3 % of its magnitude from one state count to the

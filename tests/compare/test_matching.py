@@ -97,3 +97,20 @@ def test_a_root_at_twice_the_frequency_is_not_paired_on_shape(pylon_subcase, mak
     assert all(len(t) == 1 for label, t in tracks.items() if label != "pylon_pitch"), tracks
     gimbal_fem = [label for label, t in tracks.items() if "fem" in t and label != "pylon_pitch"]
     assert gimbal_fem == ["gimbal_regressive"]
+
+
+def test_a_low_root_only_one_solver_has_is_counted(mode_factory, make_eigen, wing_subcase):
+    # compare.study.unmatched_low_roots: below 2/rev (24.7 Hz at 742 RPM) a mode one solver lacks is a lost mode
+    from compare.analysis import analyze_subcase
+    from compare.study import unmatched_low_roots
+
+    speeds = [100.0, 150.0]
+    beam = mode_factory(lambda v: 3.4, lambda v: 0.02, lambda v: {"wing_beam": 1.0})
+    chord = mode_factory(lambda v: 6.8, lambda v: 0.03, lambda v: {"wing_chord": 1.0})
+    high = mode_factory(lambda v: 40.0, lambda v: 0.03, lambda v: {"wing_torsion": 1.0})
+    both = {s: make_eigen(wing_subcase, [beam, chord, high], speeds, solver=s) for s in ("modal", "fem")}
+    assert unmatched_low_roots(analyze_subcase(wing_subcase, both), ["modal", "fem"]) == 0
+    lost = {"modal": make_eigen(wing_subcase, [beam, high], speeds, solver="modal"), "fem": both["fem"]}
+    assert unmatched_low_roots(analyze_subcase(wing_subcase, lost), ["modal", "fem"]) == 2    # chord, 2 speeds
+    above = {"modal": make_eigen(wing_subcase, [beam, chord], speeds, solver="modal"), "fem": both["fem"]}
+    assert unmatched_low_roots(analyze_subcase(wing_subcase, above), ["modal", "fem"]) == 0   # 40 Hz: not counted
