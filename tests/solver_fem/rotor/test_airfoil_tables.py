@@ -5,6 +5,7 @@ tables")."""
 from __future__ import annotations
 
 import math
+from bisect import bisect_right
 
 import numpy as np
 import pytest
@@ -13,8 +14,8 @@ from scipy.interpolate import RegularGridInterpolator
 
 import solver_fem.fe as fe
 from cases import resolve
-from cases.c81 import read_c81
-from solver_fem.airfoil_tables import BREAKPOINT_TOLERANCE, TableSections
+from cases.c81 import CoefficientTable, read_c81
+from solver_fem.airfoil_tables import BREAKPOINT_TOLERANCE, StackedCoefficient, TableSections
 from solver_fem.fe_rotor import build_fe_rotor
 from solver_fem.trim import zero_torque_trim
 
@@ -162,3 +163,85 @@ def test_trim_exactly_on_a_breakpoint_linearizes_with_the_mean_slope(tmp_path):
         # slope 4.35 instead of 5.7 changes the lifting line's tangents by ~1e-2 of their largest entry
         assert H.relative(on_kinked[kind], on_mean[kind]) < 1e-12
         assert H.relative(on_kinked[kind], on_linear[kind]) > 1e-3
+
+
+def _scalar_rule(table, alpha_deg, mach):
+    """(value, d/dalpha per deg, d/dMach, Mach clamped) of one real point, point by point from the docstring's
+    rule: bilinear in the cell holding the clamped point (a point within tolerance of a cell's right end starts
+    the next cell), the mean of the one-sided slopes on an interior breakpoint, the Mach slope zero outside the
+    range and halved on its ends, no cells on a one-breakpoint axis."""
+    a, m, v = table.alpha_deg, table.mach, table.values
+
+    def cell(axis, x):
+        if axis.size == 1:
+            return 0, 0.0, False
+        xc = min(max(x, axis[0]), axis[-1])
+        i = min(max(bisect_right(axis, xc) - 1, 0), axis.size - 2)
+        t = (xc - axis[i]) / (axis[i + 1] - axis[i])
+        if 1.0 - t <= BREAKPOINT_TOLERANCE and i + 2 < axis.size:
+            i, t = i + 1, 0.0
+        return i, t, t <= BREAKPOINT_TOLERANCE and i > 0 and axis[0] <= x <= axis[-1]
+
+    ia, ta, on_a = cell(a, alpha_deg)
+    im, tm, on_m = cell(m, mach)
+    ia1, im1 = min(ia + 1, a.size - 1), min(im + 1, m.size - 1)
+    value = (1 - ta) * ((1 - tm) * v[ia, im] + tm * v[ia, im1]) + ta * ((1 - tm) * v[ia1, im] + tm * v[ia1, im1])
+
+    def alpha_slope(i):
+        i1 = min(i + 1, a.size - 1)
+        return ((1 - tm) * (v[i1, im] - v[i, im]) + tm * (v[i1, im1] - v[i, im1])) / (a[i1] - a[i])
+
+    def mach_slope(j):
+        j1 = min(j + 1, m.size - 1)
+        return ((1 - ta) * (v[ia, j1] - v[ia, j]) + ta * (v[ia1, j1] - v[ia1, j])) / (m[j1] - m[j])
+
+    d_alpha = 0.5 * (alpha_slope(ia) + alpha_slope(ia - 1)) if on_a else alpha_slope(ia)
+    clamped = not m[0] <= mach <= m[-1]
+    if m.size == 1 or clamped:
+        d_mach = 0.0
+    else:
+        d_mach = 0.5 * (mach_slope(im) + mach_slope(im - 1)) if on_m else mach_slope(im)
+        at_end = (tm <= BREAKPOINT_TOLERANCE and im == 0) or (1 - tm <= BREAKPOINT_TOLERANCE and im + 2 >= m.size)
+        d_mach = 0.5 * d_mach if at_end and not on_m else d_mach
+    return value, d_alpha, d_mach, clamped
+
+
+def _probe_points(rng, alpha_axis, mach_axis, n=400):
+    """Random points of one table plus its breakpoints exactly, just inside the tolerance either side, just
+    outside it, and Mach numbers beyond both ends."""
+    width_a, width_m = np.diff(alpha_axis).min(), np.diff(mach_axis).min() if mach_axis.size > 1 else 1.0
+    near = np.array([0.0, 0.4, -0.4, 3.0, -3.0]) * BREAKPOINT_TOLERANCE
+    alpha = np.concatenate([rng.uniform(-180.0, 180.0, n), np.repeat(alpha_axis, near.size)
+                            + np.tile(near * width_a, alpha_axis.size)])
+    mach = np.concatenate([rng.uniform(mach_axis[0] - 0.2, mach_axis[-1] + 0.2, n),
+                           np.repeat(mach_axis, near.size) + np.tile(near * width_m, mach_axis.size)])
+    alpha = np.clip(alpha, -180.0, 180.0)
+    k = min(alpha.size, mach.size)
+    return rng.permutation(alpha)[:k], rng.permutation(mach)[:k]
+
+
+def test_vectorized_lookup_equals_the_scalar_rule_on_every_kind_of_axis(two_regions):
+    """Uneven axes differing by region, axes shared by every region (region 0's serve all) and a
+    one-breakpoint Mach axis: the stacked, vectorized evaluation is the per-point rule, bit for bit (the same
+    formula in the same order)."""
+    airfoils, uneven = two_regions
+    single = CoefficientTable("lift", np.array([0.5]), np.array([-180.0, -4.0, 0.0, 6.0, 180.0]),
+                              np.random.default_rng(5).normal(size=(5, 1)))
+    shared = TableSections.of([airfoils[0], airfoils[0]], np.array([0, 1]))
+    rng = np.random.default_rng(6)
+    stacks = [(uneven.lift, [a.lift for a in airfoils]), (uneven.moment, [a.moment for a in airfoils]),
+              (shared.drag, [airfoils[0].drag] * 2)]
+    stacks.append((StackedCoefficient.of([airfoils[1].lift, single]), [airfoils[1].lift, single]))
+    assert [s.alpha.shared for s, _ in stacks] == [False, False, True, False]
+    for stacked, tables in stacks:
+        points = [_probe_points(rng, t.alpha_deg, t.mach) for t in tables]
+        region = np.concatenate([np.full(p[0].size, r) for r, p in enumerate(points)])
+        alpha, mach = np.concatenate([p[0] for p in points]), np.concatenate([p[1] for p in points])
+        order = rng.permutation(region.size)                       # regions interleaved
+        region, alpha, mach = region[order], alpha[order], mach[order]
+        got = np.stack(stacked.evaluate(alpha, mach, region)[:3], axis=1)
+        clamped = stacked.evaluate(alpha, mach, region)[3]
+        expected = [_scalar_rule(tables[r], a, m) for r, a, m in zip(region, alpha, mach)]
+        np.testing.assert_array_equal(got, np.array([e[:3] for e in expected]))
+        assert clamped.tolist() == [e[3] for e in expected]
+        assert clamped.any() and not clamped.all()
