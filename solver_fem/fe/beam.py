@@ -52,6 +52,7 @@ from solver_fem.fe.inertia import rigid_mass_kinetic_energy, rigid_mass_wrench
 from solver_fem.fe.kinematics import FrameBlock
 from solver_fem.fe.rotations import (
     _even_factors,
+    cross,
     exp_and_right_jacobian,
     exp_map,
     inverse_left_jacobian_factor,
@@ -207,7 +208,8 @@ class BeamElements:
         self._reference_strain = np.zeros((n_elements, 6 * len(_STIFFNESS_POINTS)))
         self._reference_strain = self._strain(positions, rotations, np.arange(n_elements))
         self._elastic = StrainEnergy(self._strain, self._quadrature_stiffness(), linear_in_positions=True,
-                                     jacobian=self._strain_jacobian, strain_and_jacobian=self._strain_and_jacobian)
+                                     jacobian=self._strain_jacobian, strain_and_jacobian=self._strain_and_jacobian,
+                                     strain_and_transposed_jacobian=self._strain_and_transposed_jacobian)
         self.terms = [self._elastic.as_term(),
                       ForceTerm(self._inertial_forces, True, True, frame_tangents=self._inertia_tangents)]
 
@@ -312,6 +314,51 @@ class BeamElements:
         dGamma = Lambda^T dr' + skew(Lambda^T r') (Lambda^T dtheta_r + J_r(psi) dpsi) and
         dK = J_r(psi) dpsi' + D J_r(psi)[dpsi] psi'.
         """
+        metric, triad_t, gamma, jacobian, p_end, n_end, dn_end, h, strain = self._jacobian_parts(
+            positions, rotations, element_index)
+        # A_ga = sum_b N_gb d(dpsi_b)/d(dtheta_a): N_ga P_a at the ends, minus their sum at the middle
+        a_end = np.einsum("ge,beij->bgeij", n_end, p_end)
+        a_prime_end = np.einsum("bge,beij->bgeij", dn_end, p_end)
+        a_all = np.stack([a_end[:, :, 0], -a_end.sum(axis=2), a_end[:, :, 1]], axis=2)         # (b, g, 3, 3, 3)
+        a_prime = np.stack([a_prime_end[:, :, 0], -a_prime_end.sum(axis=2), a_prime_end[:, :, 1]], axis=2)
+        material_turn = jacobian[:, :, None] @ a_all                                    # J_r A_ga
+        material_turn[:, :, 1] += triad_t                                               # + Lambda^T at the middle node
+        d_gamma_theta = skew(gamma)[:, :, None] @ material_turn
+        d_gamma_x = triad_t[:, :, None] * (self._dn_k[None, :, :, None, None] / metric[..., None, None])
+        d_kappa_theta = jacobian[:, :, None] @ a_prime + h[:, :, None] @ a_all
+        batch, n_points = gamma.shape[:2]
+        b = np.zeros((batch, n_points, 2, 3, 3, 2, 3), dtype=np.result_type(d_gamma_theta, d_gamma_x))
+        b[:, :, 0, :, :, 0] = np.moveaxis(d_gamma_x, 2, 3)
+        b[:, :, 0, :, :, 1] = np.moveaxis(d_gamma_theta, 2, 3)
+        b[:, :, 1, :, :, 1] = np.moveaxis(d_kappa_theta, 2, 3)
+        return strain, b.reshape(batch, 6 * n_points, 18)
+
+    def _strain_and_transposed_jacobian(self, positions, rotations, element_index, time_s=0.0):
+        """(strain, sigma -> B^T sigma): the force's product with _strain_and_jacobian's B taken term by term
+        as matrix-vector products, B itself never formed. With sigma = (n, m) at each point,
+        B^T sigma = sum_g [translations: N'_ga Lambda n; rotations: A_ga^T (J_r^T (n x Gamma) + H^T m)
+        + A'_ga^T J_r^T m, plus Lambda (n x Gamma) at the middle node]."""
+        metric, triad_t, gamma, jacobian, p_end, n_end, dn_end, h, strain = self._jacobian_parts(
+            positions, rotations, element_index)
+        dn = self._dn_k[None] / metric                                                   # (b, g, a)
+
+        def transposed(stress):
+            n, m = (stress.reshape(gamma.shape[:2] + (2, 3))[:, :, k] for k in (0, 1))
+            w = cross(n, gamma)                                                          # skew(Gamma)^T n
+            forces = np.einsum("bga,bgi->bai", dn, np.einsum("bgji,bgj->bgi", triad_t, n))   # N'_ga Lambda n
+            j_m = np.einsum("bgji,bgj->bgi", jacobian, m)
+            along = np.einsum("bgji,bgj->bgi", jacobian, w) + np.einsum("bgji,bgj->bgi", h, m)
+            u = np.einsum("ge,bgi->bei", n_end, along) + np.einsum("bge,bgi->bei", dn_end, j_m)
+            ends = np.einsum("beji,bej->bei", p_end, u)                                  # P_e^T u_e
+            middle = np.einsum("bgji,bgj->bi", triad_t, w) - ends.sum(axis=1)
+            moments = np.stack([ends[:, 0], middle, ends[:, 1]], axis=1)
+            return np.stack([forces, moments], axis=2).reshape(gamma.shape[0], 18)
+
+        return strain, transposed
+
+    def _jacobian_parts(self, positions, rotations, element_index):
+        """What B and B^T sigma share: (metric, Lambda^T, Gamma, J_r(psi), P of the end nodes, N and N' at the
+        ends, H = D J_r(psi)[.] psi', strain)."""
         metric, reference, local, psi, psi_prime, r_prime, turn, jacobian = self._strain_fields(
             positions, rotations, element_index)
         triad_t = np.swapaxes(reference[:, None] @ turn, -1, -2)                       # Lambda^T (b, g, 3, 3)
@@ -324,11 +371,6 @@ class BeamElements:
         inverse_left = eye - 0.5 * end_hat + c3[..., None, None] * (end_hat @ end_hat)
         p_end = inverse_left @ np.swapaxes(reference, -1, -2)[:, None]                 # (b, 2, 3, 3)
         n_end, dn_end = self._n_k[:, ::2], self._dn_k[:, ::2] / metric                 # (g, 2), (b, g, 2)
-        # A_ga = sum_b N_gb d(dpsi_b)/d(dtheta_a): N_ga P_a at the ends, minus their sum at the middle
-        a_end = np.einsum("ge,beij->bgeij", n_end, p_end)
-        a_prime_end = np.einsum("bge,beij->bgeij", dn_end, p_end)
-        a_all = np.stack([a_end[:, :, 0], -a_end.sum(axis=2), a_end[:, :, 1]], axis=2)         # (b, g, 3, 3, 3)
-        a_prime = np.stack([a_prime_end[:, :, 0], -a_prime_end.sum(axis=2), a_prime_end[:, :, 1]], axis=2)
         # D J_r(psi)[u] psi' = H u
         psi_hat = skew(psi)
         dc1, dc2, _ = jacobian_derivative_factors(np.sum(psi * psi, axis=-1))
@@ -339,19 +381,10 @@ class BeamElements:
         h = (-2.0 * dc1[..., None, None] * psi_v[..., :, None] * psi[..., None, :] + c1[..., None, None] * v_hat
              + 2.0 * dc2[..., None, None] * psi2_v[..., :, None] * psi[..., None, :]
              - c2[..., None, None] * (skew(psi_v) + psi_hat @ v_hat))
-        material_turn = jacobian[:, :, None] @ a_all                                    # J_r A_ga
-        material_turn[:, :, 1] += triad_t                                               # + Lambda^T at the middle node
-        d_gamma_theta = skew(gamma)[:, :, None] @ material_turn
-        d_gamma_x = triad_t[:, :, None] * (self._dn_k[None, :, :, None, None] / metric[..., None, None])
-        d_kappa_theta = jacobian[:, :, None] @ a_prime + h[:, :, None] @ a_all
-        batch, n_points = psi.shape[:2]
-        b = np.zeros((batch, n_points, 2, 3, 3, 2, 3), dtype=np.result_type(d_gamma_theta, d_gamma_x))
-        b[:, :, 0, :, :, 0] = np.moveaxis(d_gamma_x, 2, 3)
-        b[:, :, 0, :, :, 1] = np.moveaxis(d_gamma_theta, 2, 3)
-        b[:, :, 1, :, :, 1] = np.moveaxis(d_kappa_theta, 2, 3)
         curvature = np.einsum("bgij,bgj->bgi", jacobian, psi_prime)
-        strain = np.concatenate([gamma, curvature], axis=-1).reshape(batch, -1) - self._reference_strain[element_index]
-        return strain, b.reshape(batch, 6 * n_points, 18)
+        strain = (np.concatenate([gamma, curvature], axis=-1).reshape(gamma.shape[0], -1)
+                  - self._reference_strain[element_index])
+        return metric, triad_t, gamma, jacobian, p_end, n_end, dn_end, h, strain
 
     # ----- inertia ------------------------------------------------------
     def _mass_properties(self, element_index):

@@ -53,15 +53,19 @@ class StrainEnergy:
     linear_in_positions: the strains are linear in the node positions;
     jacobian: optionally B = ds/dq in closed form, same arguments, complex-analytic. It replaces the complex
     step of the strain (one evaluation instead of one per DOF), and the geometric stiffness becomes a complex
-    step of B^T sigma itself (exact, instead of a central difference).
+    step of B^T sigma itself (exact, instead of a central difference). strain_and_jacobian: optionally (s, B) in
+    one evaluation; strain_and_transposed_jacobian: optionally (s, sigma -> B^T sigma) without forming B, what
+    the force needs (a residual has no use for B).
     """
 
-    def __init__(self, strain, stiffness, linear_in_positions=False, jacobian=None, strain_and_jacobian=None):
+    def __init__(self, strain, stiffness, linear_in_positions=False, jacobian=None, strain_and_jacobian=None,
+                 strain_and_transposed_jacobian=None):
         self.strain = strain
         self.stiffness = np.asarray(stiffness, float)
         self.linear_in_positions = linear_in_positions
         self.closed_form_jacobian = jacobian
         self.strain_and_jacobian = strain_and_jacobian
+        self.strain_and_transposed_jacobian = strain_and_transposed_jacobian
 
     def _strain_and_jacobian(self, positions, rotations, element_index, time_s):
         """(s, B) at real configurations: from the element's fused closed form when it has one (the strain and
@@ -83,6 +87,9 @@ class StrainEnergy:
 
     def force(self, kinematics, element_index):
         positions, rotations, time_s = kinematics.positions.real, kinematics.rotations.real, kinematics.time_s
+        if self.strain_and_transposed_jacobian is not None:
+            s, transposed = self.strain_and_transposed_jacobian(positions, rotations, element_index, time_s)
+            return transposed(np.einsum("bst,bt->bs", self.stiffness[element_index], s.real))
         s, b = self._strain_and_jacobian(positions, rotations, element_index, time_s)
         stress = np.einsum("bst,bt->bs", self.stiffness[element_index], s)
         return np.einsum("bsi,bs->bi", b, stress)

@@ -46,6 +46,23 @@ def test_closed_form_strain_jacobian_equals_the_complex_step_of_the_strain():
     assert np.abs(closed_form - complex_step).max() <= RELATIVE_TOLERANCE * np.abs(complex_step).max()
 
 
+
+def test_transposed_strain_jacobian_product_equals_b_transpose_times_the_stress():
+    """The residual's B^T sigma, taken term by term without forming B, against the formed B (the same terms,
+    summed in another order: rounding only), for a stress with every component present."""
+    model, beam, state = _moved_beam()
+    elements = np.arange(beam.node_ids.shape[0])
+    kinematics = FrameBlock.gather(model, state, beam).to_inertial(elements, with_rates=False)
+    args = (kinematics.positions, kinematics.rotations, elements, 0.0)
+    strain, b = beam._strain_and_jacobian(*args)
+    strain_too, transposed = beam._strain_and_transposed_jacobian(*args)
+    stress = np.random.default_rng(8).standard_normal(strain.shape)
+    expected = np.einsum("bsi,bs->bi", b, stress)
+    assert np.array_equal(strain_too, strain)
+    assert np.abs(transposed(stress) - expected).max() <= RELATIVE_TOLERANCE * np.abs(expected).max()
+    # the element's force goes this way
+    assert beam._elastic.strain_and_transposed_jacobian is not None
+
 def test_closed_form_inertia_tangents_equal_complex_steps_of_the_inertial_forces():
     model, beam, state = _moved_beam()
     block = FrameBlock.gather(model, state, beam)
