@@ -103,6 +103,8 @@ def _term_in_frame(block, term):
     """The term as a function of frame-relative perturbations, returning frame-coordinate forces (dq, dv, da
     None and element_index all elements: the unperturbed kinematics, shared)."""
     def evaluate_term(dq, dv, da, element_index, unperturbed=False):
+        if term.frame_function is not None:
+            return term.frame_function(block, element_index, dq, dv, da)
         if unperturbed:
             kinematics = _unperturbed(block, element_index, term.uses_rates)
         else:

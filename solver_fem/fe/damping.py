@@ -22,17 +22,14 @@ class LinearDamping:
         self.damping = np.asarray(damping, float)
         if self.damping.shape != (n_dofs, n_dofs):
             raise ValueError(f"damping must be ({n_dofs}, {n_dofs}) for {n_dofs // 6} nodes, got {self.damping.shape}")
-        self.terms = [ForceTerm(self._forces, uses_rates=True, complex_analytic=True,
-                                frame_tangents=self._tangents)]
+        self.terms = [ForceTerm(None, uses_rates=True, complex_analytic=True, frame_tangents=self._tangents,
+                                frame_function=self._frame_forces)]
 
     def _tangents(self, kinematics, element_index):
         # the frame force is C v exactly: no configuration or acceleration dependence
         return {"damping": np.broadcast_to(self.damping, (element_index.shape[0],) + self.damping.shape)}
 
-    def _forces(self, kinematics, element_index):
-        batch, n_nodes = kinematics.frame_rates.shape[:2]
-        in_frame = kinematics.frame_rates.reshape(batch, -1) @ self.damping.T
-        # Return inertial components; assembly maps them back with Lam^T.
-        blocks = in_frame.reshape(batch, n_nodes, 2, 3)
-        inertial = np.einsum("bnij,bnkj->bnki", kinematics.frame_orientations, blocks)
-        return inertial.reshape(batch, -1)
+    def _frame_forces(self, block, element_index, dq, dv, da):
+        """C v in frame coordinates, v the frame-relative rates (perturbed by dv)."""
+        rates = block.rates[element_index].reshape(element_index.shape[0], -1)
+        return (rates if dv is None else rates + dv) @ self.damping.T

@@ -45,14 +45,18 @@ class ForceTerm:
     any of "stiffness", "damping", "mass", each (batch, n, n), missing kinds
     being zero. uses_rate_derivatives=False (with uses_rates) says the term
     depends on rates but not on their derivatives (no mass contribution).
+    frame_function, if given, replaces function: frame_function(block, element_index, dq, dv, da) returns the
+    frame components directly from the kinematics.FrameBlock and the perturbations (each None or (batch,
+    element_dof_count)), for a term defined in frame coordinates (no round trip through inertial ones).
     """
 
-    function: Callable
+    function: Callable | None
     uses_rates: bool
     complex_analytic: bool
     tangent: Callable | None = None
     frame_tangents: Callable | None = None
     uses_rate_derivatives: bool = True
+    frame_function: Callable | None = None
 
 
 def batched_jacobian(function, n_elements, n_inputs, steps, complex_analytic):

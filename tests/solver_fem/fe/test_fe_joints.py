@@ -6,7 +6,7 @@ import pytest
 import scipy.linalg as la
 from scipy.optimize import brentq
 
-from solver_fem.fe.assembly import evaluate
+from solver_fem.fe.assembly import _term_in_frame, evaluate
 from solver_fem.fe.axial_spring import AxialSprings
 from solver_fem.fe.bodies import RigidBodies
 from solver_fem.fe.connectors import Connectors, bearing, constant_velocity_joint, driven_joint, hinge
@@ -17,7 +17,7 @@ from solver_fem.fe.linearize import eigensolution, linearize
 from solver_fem.fe.loads import NodalLoads
 from solver_fem.fe.model import Model
 from solver_fem.fe.newton import NewtonSettings
-from solver_fem.fe.rotations import log_map, rotation_about_axis
+from solver_fem.fe.rotations import exp_map, log_map, rotation_about_axis
 from solver_fem.fe.static import solve_static
 from solver_fem.fe.superelement import ModalSuperElement
 
@@ -273,6 +273,27 @@ def test_linear_damping_acts_on_frame_relative_rates(frame_speed):
     total_decay = -np.sum(solution.eigenvalues.real)
     assert total_decay == pytest.approx(c / (2.0 * mass), rel=ROUNDING)
 
+
+
+def test_linear_damping_residual_is_the_matrix_times_the_frame_relative_rates():
+    """At random node rates in a spinning, tilted frame the group's residual is C v, v the rates relative to the
+    frame in frame components (no inertial rates in it: exact but for the rounding of one product), and a rate
+    perturbation dv gives C (v + dv)."""
+    rng = np.random.default_rng(11)
+    model = Model()
+    frame = model.add_frame([3.0, -1.0, 7.0], orientation_at_t0=exp_map(np.array([0.3, 0.2, 0.1])))
+    nodes = model.add_nodes(rng.standard_normal((2, 3)), frame=frame)
+    damping = rng.standard_normal((12, 12))
+    group = model.add(LinearDamping(nodes, damping))
+    state = model.initial_state(0.4)
+    state.velocities = rng.standard_normal(state.velocities.shape)
+    v = state.velocities[model.node_dofs(nodes).ravel()]
+    residual = evaluate(model, state, tangents=False).residual[model.node_dofs(nodes).ravel()]
+    one_product = 1e-13        # the rounding of one 12-term product, with room for BLAS orderings
+    assert np.abs(residual - damping @ v).max() <= one_product * np.abs(damping @ v).max()
+    dv = rng.standard_normal((1, 12))
+    perturbed = _term_in_frame(FrameBlock.gather(model, state, group), group.terms[0])(None, dv, None, np.arange(1))
+    assert np.abs(perturbed[0] - damping @ (v + dv[0])).max() <= one_product * np.abs(damping @ v).max()
 
 def test_bad_model_input_is_refused_with_a_clear_error():
     model = Model()
