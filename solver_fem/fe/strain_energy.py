@@ -124,8 +124,12 @@ class StrainEnergy:
             moved = (np.repeat(positions, n_diff, axis=0) + directions.reshape(-1, n_nodes, 6)[..., :3],
                      np.repeat(rotations, n_diff, axis=0)
                      + skew(directions.reshape(-1, n_nodes, 6)[..., 3:]) @ np.repeat(rotations, n_diff, axis=0))
-            b_moved = self.closed_form_jacobian(*moved, repeated_index, time_s)
-            difference = np.einsum("bsi,bs->bi", b_moved, repeated_stress).imag / COMPLEX_STEP
+            if self.strain_and_transposed_jacobian is not None:             # B^T sigma without B
+                _, transposed = self.strain_and_transposed_jacobian(*moved, repeated_index, time_s)
+                difference = transposed(repeated_stress).imag / COMPLEX_STEP
+            else:
+                b_moved = self.closed_form_jacobian(*moved, repeated_index, time_s)
+                difference = np.einsum("bsi,bs->bi", b_moved, repeated_stress).imag / COMPLEX_STEP
         else:
             difference = (stressed_b(1.0) - stressed_b(-1.0)) / (2.0 * steps[:, differenced].reshape(-1, 1))
         geometric = np.zeros((batch, n_dirs, n_dirs))

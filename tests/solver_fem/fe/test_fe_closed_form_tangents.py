@@ -63,6 +63,22 @@ def test_transposed_strain_jacobian_product_equals_b_transpose_times_the_stress(
     # the element's force goes this way
     assert beam._elastic.strain_and_transposed_jacobian is not None
 
+
+def test_geometric_stiffness_by_complex_step_of_the_transposed_product_equals_that_of_the_formed_b():
+    """The elastic tangent's geometric part, a complex step of B^T sigma, taken through the transposed product
+    or through the formed B: the same derivative, to rounding."""
+    model, beam, state = _moved_beam()
+    elements = np.arange(beam.node_ids.shape[0])
+    kinematics = FrameBlock.gather(model, state, beam).to_inertial(elements, with_rates=False)
+    elastic = beam._elastic
+    through_product = elastic.tangent(kinematics, elements)
+    transposed, elastic.strain_and_transposed_jacobian = elastic.strain_and_transposed_jacobian, None
+    try:
+        through_b = elastic.tangent(kinematics, elements)
+    finally:
+        elastic.strain_and_transposed_jacobian = transposed
+    assert np.abs(through_product - through_b).max() <= RELATIVE_TOLERANCE * np.abs(through_b).max()
+
 def test_closed_form_inertia_tangents_equal_complex_steps_of_the_inertial_forces():
     model, beam, state = _moved_beam()
     block = FrameBlock.gather(model, state, beam)
