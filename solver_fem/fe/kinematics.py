@@ -147,7 +147,8 @@ class FrameBlock:
             node_dq = dq[:, :n_node_dofs].reshape(-1, n_nodes, DOFS_PER_NODE)
             x = x + node_dq[..., :3]
             turn = node_dq[..., 3:]
-            rotation = exp_map(turn.real) @ rotation
+            if turn.real.any():                 # a pure complex step has none: exp(0) R = R exactly
+                rotation = exp_map(turn.real) @ rotation
             if np.iscomplexobj(turn):
                 # A complex step's imaginary part is an infinitesimal increment
                 # applied after the real one: exp(i h d) exp(a) R, with
