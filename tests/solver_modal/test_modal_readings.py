@@ -12,10 +12,9 @@ import numpy as np
 import pandas as pd
 import pytest
 from modal_testing import subcase, variant
+from shaft_roll import roll_frequencies, roll_root, roll_spring_airframe
 
 import solver_modal
-from cases.constants import GRAVITY_IN_PER_S2
-from cases.schema import Airframe, AirframeMode, ModalAirframe
 from solver_modal.beam import build_beam_blade
 from solver_modal.geometry import build_airframe
 from solver_modal.kinematics import jacobian_and_hessian
@@ -110,43 +109,23 @@ def test_the_rigid_pylon_does_not_roll_the_shaft_so_both_rotor_speed_readings_ag
                                   numbers(solver_modal.analyze(inertial).eigen), check_exact=True)
 
 
-ROLL_HZ = 2.0
-
-
 def rotor_on_a_roll_spring(reference: str):
     """Fig. 3's rotor, untwisted, at zero collective in vacuum, on one airframe mode that only rolls the shaft
-    about its own axis (1 rad per unit coordinate, unit generalized mass, ROLL_HZ)."""
-    mode = AirframeMode(name="shaft_roll", frequency_hz=ROLL_HZ, x_in=0.0, y_in=0.0, z_in=0.0, theta_x_rad=1.0,
-                        theta_y_rad=0.0, theta_z_rad=0.0)
-    airframe = Airframe(model="modal", modal=ModalAirframe(modes_file="(in the test)", modes=(mode,)))
+    about its own axis (tests/helpers/shaft_roll.py)."""
+    airframe = roll_spring_airframe()
     sc = variant(subcase(FIG3), speeds_kt=[0.0], aero=dict(loads="none"),
                  rotor=dict(twist_at_75_percent_deg=0.0, twist_rate_deg_per_radius=0.0),
                  operating=dict(rotor_speed_reference=reference))
     return dataclasses.replace(sc, model=dataclasses.replace(sc.model, airframe=airframe))
 
 
-def roll_root(result) -> complex:
-    """The root with the largest roll component (every other root's is zero to rounding)."""
-    eigen = result.eigen
-    share = np.hypot(eigen["shape_shaft_roll_re"], eigen["shape_shaft_roll_im"])
-    row = eigen.loc[share.idxmax()]
-    return complex(row["real_per_s"], row["imag_rad_per_s"])
-
-
 def test_a_roll_of_the_shaft_spins_the_rotor_only_when_the_speed_follows_the_shaft():
-    """With the spin following the shaft, the roll carries the rotor's polar inertia J about the shaft:
-    omega^2 = K / (1 + J). Held in inertial space, the rotor does not turn with the roll: omega^2 = K. Untwisted
-    blades at zero collective have no feathering or flap coupling to the spin, so both are exact.
-    J = N (m R^3 / 3 + I_chord R): the line mass from the hub centre to the tip and the chordwise section
-    inertia (the flapwise one lies along the shaft and adds nothing)."""
-    r = subcase(FIG3).model.rotor
-    J = r.blade_count * (r.weight_per_length_lb_per_in / GRAVITY_IN_PER_S2 * r.radius_in**3 / 3.0
-                         + r.section_chord_inertia_lb_s2 * r.radius_in)
-    K = (2.0 * math.pi * ROLL_HZ) ** 2
+    """The closed form of tests/helpers/shaft_roll.py: omega^2 = K / (1 + J) with the spin following the shaft,
+    K held in inertial space."""
+    follows, held = roll_frequencies(subcase(FIG3).model.rotor)
     shaft = roll_root(solver_modal.analyze(rotor_on_a_roll_spring("shaft")))
     inertial = roll_root(solver_modal.analyze(rotor_on_a_roll_spring("inertial")))
-    assert shaft.imag == pytest.approx(math.sqrt(K / (1.0 + J)), rel=EXACT)
-    assert inertial.imag == pytest.approx(math.sqrt(K), rel=EXACT)
+    assert shaft.imag == pytest.approx(follows, rel=EXACT) and inertial.imag == pytest.approx(held, rel=EXACT)
     assert abs(shaft.real) < EXACT * shaft.imag and abs(inertial.real) < EXACT * inertial.imag
 
 
