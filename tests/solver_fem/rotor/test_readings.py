@@ -37,6 +37,15 @@ def with_link(sc, orientation: str):
         sc.model, rotor=dataclasses.replace(sc.model.rotor, pitch_link=pitch_link)))
 
 
+def assert_same_roots(a: pd.DataFrame, b: pd.DataFrame) -> None:
+    """Two eigen tables of one model computed twice: their roots agree to solver_fem's run-to-run noise. Two runs
+    of the same analysis in one process differ now and then by up to 1.8e-7 of a root (tests/compare/
+    test_runner.py; rounding that varies between runs, amplified by the eigenproblem), so 1e-6 relative, not bit
+    for bit; the shapes' normalization can flip a sign under that rounding, so only the roots are compared."""
+    roots = ["frequency_hz", "damping_ratio", "real_per_s", "imag_rad_per_s"]
+    pd.testing.assert_frame_equal(a[roots], b[roots], check_exact=False, rtol=1e-6, atol=1e-9)
+
+
 def numbers(frame: pd.DataFrame) -> pd.DataFrame:
     """The numeric columns of a result table (its ids and hashes name the model, which differs)."""
     return frame.select_dtypes("number")
@@ -103,13 +112,14 @@ def variant_rotation(sc, rotation: int):
 
 
 def test_the_two_horn_readings_give_one_vacuum_result_at_zero_collective():
-    """Rigid (single load path) and elastic (dual) rotors: bit for bit the same results; at 20 deg they differ."""
+    """Rigid (single load path) and elastic (dual) rotors: the same results (assert_same_roots); at 20 deg they
+    differ."""
     for name in (FIG3, FIG7):
         sc = variant(name, operating=dict(collective_deg=0.0), speeds=[0.0])
         sc = dataclasses.replace(sc, model=dataclasses.replace(sc.model, aero=dataclasses.replace(sc.model.aero,
                                                                                                   loads="none")))
         turning, held = (solver_fem.analyze(with_link(sc, o)) for o in ("turns_with_collective", "zero_collective"))
-        pd.testing.assert_frame_equal(numbers(turning.eigen), numbers(held.eigen), check_exact=True)
+        assert_same_roots(turning.eigen, held.eigen)
     sc = variant(FIG3, operating=dict(collective_deg=20.0), speeds=[0.0])
     sc = dataclasses.replace(sc, model=dataclasses.replace(sc.model, aero=dataclasses.replace(sc.model.aero,
                                                                                               loads="none")))
@@ -120,8 +130,7 @@ def test_the_two_horn_readings_give_one_vacuum_result_at_zero_collective():
 def test_the_rigid_pylon_does_not_roll_the_shaft_so_both_rotor_speed_readings_agree():
     shaft, inertial = (variant(FIG3, operating=dict(rotor_speed_reference=r), speeds=[60.0, 140.0])
                        for r in ("shaft", "inertial"))
-    pd.testing.assert_frame_equal(numbers(solver_fem.analyze(shaft).eigen),
-                                  numbers(solver_fem.analyze(inertial).eigen), check_exact=True)
+    assert_same_roots(solver_fem.analyze(shaft).eigen, solver_fem.analyze(inertial).eigen)
 
 
 def rotor_on_a_roll_spring(reference: str):
@@ -149,10 +158,7 @@ def test_the_inertial_rotor_speed_is_the_shaft_reading_on_modes_without_their_hu
     """docs/design.md "Rotor speed": the airframe's own mass and stiffness are the modes' either way, so on the
     Table 3 modes the reading is the baseline with each mode's hub rotation about X removed. The two go through
     the shaft node by different paths (its roll held, or the modes without it), so they agree to rounding, not
-    bit for bit: 1.2e-11 1/s measured at 100 kt (0 at 160 kt), on roots up to 2.3e4 1/s. Allowed: 1e-6 relative,
-    solver_fem's run-to-run noise (now and then 1.8e-7 of a root between two runs of one model:
-    tests/compare/test_runner.py); the shapes' normalization can flip a sign under rounding, so the roots are
-    compared."""
+    bit for bit: 1.2e-11 1/s measured at 100 kt (0 at 160 kt), on roots up to 2.3e4 1/s (assert_same_roots)."""
     sc = variant("fig06_rigid_rotor_wing[rotor_mass_accounting=remove_lumped_mass]", speeds=[100.0, 160.0])
     modal = sc.model.airframe.modal
     assert any(m.theta_x_rad != 0.0 for m in modal.modes)
@@ -161,8 +167,6 @@ def test_the_inertial_rotor_speed_is_the_shaft_reading_on_modes_without_their_hu
     rolled_out = dataclasses.replace(sc, model=dataclasses.replace(sc.model, airframe=airframe))
     inertial = variant("fig06_rigid_rotor_wing[rotor_mass_accounting=remove_lumped_mass]", speeds=[100.0, 160.0],
                        operating=dict(rotor_speed_reference="inertial"))
-    roots = ["frequency_hz", "damping_ratio", "real_per_s", "imag_rad_per_s"]   # a shape's sign follows rounding
-    pd.testing.assert_frame_equal(solver_fem.analyze(inertial).eigen[roots],
-                                  solver_fem.analyze(rolled_out).eigen[roots], check_exact=False, rtol=1e-6, atol=1e-9)
+    assert_same_roots(solver_fem.analyze(inertial).eigen, solver_fem.analyze(rolled_out).eigen)
     assert not np.allclose(numbers(solver_fem.analyze(sc).eigen), numbers(solver_fem.analyze(inertial).eigen),
                            rtol=1e-6, atol=0.0)
