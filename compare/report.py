@@ -32,7 +32,7 @@ from .plots import (
     wing_and_lag_plot,
 )
 from .store import status_counts
-from .study import Comparison, label_matching_notes
+from .study import EXPLAINED_BY, Comparison, label_matching_notes
 from .tolerances import FAIL, NOT_APPLICABLE, PASS
 from .trends import BEYOND_RANGE, NO_VALUE, NOT_RUN, NOT_STATED
 
@@ -151,6 +151,9 @@ def summary_view(summary: pd.DataFrame, notes: dict[str, int] | None = None) -> 
     if "truncation_explained" in view:   # how many of the failing comparisons refining a discretization explains
         refined = view["truncation_explained"] + view["realization_explained"]
         view["parity_verdict"] = [f"{v} ({n} refined)" if n else v for v, n in zip(view["parity_verdict"], refined)]
+    if "known_difference" in view:       # a failure whose cause is found and stated (known_differences.toml)
+        view["parity_verdict"] = [f"{v}, known" if known and v.startswith("fail") else v
+                                  for v, known in zip(view["parity_verdict"], view["known_difference"])]
     columns = summary_columns(solvers)
     return view[list(columns)].rename(columns=columns)
 
@@ -390,15 +393,7 @@ def _case_section(comparison: Comparison, case_id: str, shapes: dict[str, str]) 
                                        aggfunc="first", sort=False)
             wide.columns = [f"{solver} {what}" for what, solver in wide.columns]
             parts.append(_table(wide.reset_index()))
-        failing = comparison.differences
-        if not failing.empty:
-            failing = failing[(failing["subcase_id"] == analysis.subcase.id) & (failing["verdict"] == FAIL)]
-            if not failing.empty:
-                parts.append(f"<p class='note'>{len(failing)} comparisons outside tolerance (first 15; all in "
-                             "differences.csv):</p>")
-                values = [s for s in comparison.solvers if s in failing.columns]
-                parts.append(_table(failing[["mode_label", "speed_kt", "quantity", *values, "difference",
-                                             "tolerance", "verdict"]].head(15)))
+        parts += _failing_comparisons(comparison, analysis.subcase.id)
     members = [(a.subcase.id, a.subcase.member or a.subcase.id) for a in have_results]
     if members and not comparison.trim.empty:
         parts.append(f"<img alt='trim' src='{trim_plot(comparison.trim, members)}'>")
@@ -411,6 +406,29 @@ def _case_section(comparison: Comparison, case_id: str, shapes: dict[str, str]) 
                        "model_hash", "solver_hash", "solver_version", "settings"]]
     parts.append("<details><summary>provenance</summary>" + _table(provenance) + "</details>")
     return "\n".join(parts)
+
+
+def _failing_comparisons(comparison: Comparison, subcase_id: str) -> list[str]:
+    """The sub-case's comparisons outside tolerance, those no refinement explains first, and its known difference."""
+    parts = []
+    failing = comparison.differences
+    if not failing.empty:
+        failing = failing[(failing["subcase_id"] == subcase_id) & (failing["verdict"] == FAIL)]
+    if not failing.empty:
+        left = failing[failing[EXPLAINED_BY] == ""]
+        parts.append(f"<p class='note'>{len(failing)} comparisons outside tolerance, {len(failing) - len(left)} of "
+                     "them explained by refining the discretizations (explained_by; docs/compare.md); first 15, "
+                     "unexplained first (all in differences.csv):</p>")
+        values = [s for s in comparison.solvers if s in failing.columns]
+        shown = pd.concat([left, failing[failing[EXPLAINED_BY] != ""]]).head(15)
+        parts.append(_table(shown[["mode_label", "speed_kt", "quantity", *values, "difference", "tolerance",
+                                   "verdict", EXPLAINED_BY]]))
+    row = comparison.summary[comparison.summary["subcase_id"] == subcase_id] if not comparison.summary.empty \
+        else comparison.summary
+    if not row.empty and row.iloc[0].get("known_difference"):
+        parts.append(f"<p class='note'><b>Known difference</b> (cases/data/paper/known_differences.toml): "
+                     f"{html.escape(row.iloc[0]['known_difference'])}</p>")
+    return parts
 
 
 def _fan_section(analyses, solvers: tuple[str, ...]) -> str:

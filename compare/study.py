@@ -20,6 +20,7 @@ from .analysis import SubcaseAnalysis, analyze_subcase, difference_rows, labelle
 from .campbell import campbell_table
 from .flutter import NO_DATA, FlutterResult
 from .imported import IMPORTED_FROM
+from .known_differences import load_known_differences
 from .paper import PaperComparison, compare_to_paper, reference_for
 from .runner import HAS_RESULTS, dropped_reason
 from .store import RunTables, provenance
@@ -328,6 +329,7 @@ def _summary_row(case: Case, analysis: SubcaseAnalysis, runs: pd.DataFrame, diff
     row["realization_explained"] = sum(r["verdict"] == FAIL and r[EXPLAINED_BY] == "aero_realization"
                                        for r in differences)
     row["unmatched_low_roots"] = unmatched_low_roots(analysis, analysis.solvers)
+    row["known_difference"] = known.cause if (known := KNOWN.get(sub.id)) else ""
     row["parity_verdict"] = _parity(analysis, solvers[0], analysis.solvers, found, label, differences)
     for solver in solvers[1:] if len(solvers) > 2 else ():  # beyond a pair, each solver's own parity with the baseline
         mine = [r for r in differences if r["solver"] == solver]
@@ -338,6 +340,10 @@ def _summary_row(case: Case, analysis: SubcaseAnalysis, runs: pd.DataFrame, diff
         row[f"paper_verdict_{solver}"] = paper[solver].verdict if paper else NOT_APPLICABLE
     return row
 
+
+KNOWN = load_known_differences()
+"""The parity failures whose cause is found and stated (compare.known_differences): named in the summary's
+known_difference column; they still fail."""
 
 LOW_BAND_PER_REV = 2.0
 """The band every solver must resolve alike: below 2/rev lie the airframe modes and the rotor's first flap, lag

@@ -28,6 +28,7 @@ import dataclasses
 import pytest
 
 from cases import paper_cases
+from compare.known_differences import load_known_differences
 from compare.runner import FAILED, SKIPPED, plan, run
 from compare.store import outcome_tables
 from compare.study import EXPLAINED_BY, NOT_FOUND, compare_run
@@ -51,20 +52,9 @@ flutter verdicts are formed on the same 10-kt grid as the full sweeps; the FE sw
 their speeds."""
 
 
-KNOWN_DIFFERENCES = {
-    "fig12_precone[precone_deg=5.0]": (
-        "5 deg precone on the elastic blade: the regressive lag 0.04 Hz (1-2 %) and the second cyclic flap 1.4 % "
-        "apart at every speed, and 2.5 points of damping where the lag crosses the wing beam (30-40 kt); the "
-        "refined modal basis does not move them (a formulation difference, not truncation). In vacuum at 742 RPM "
-        "5 deg precone lowers the first flap frequency 0.54 % in solver_modal and 0.11 % in solver_fem (a rigid "
-        "hinged blade: 0.01 %): the centrifugal force bends the yoke back to 0.75-0.76 deg coning (tip 3.4 in "
-        "below the coned line), and the gap follows that static deflection, not the precone: with the yoke 10x "
-        "stiffer in flap (coning 3.07 deg) the two agree to 0.06 % (-0.66 / -0.61 %), at half the rotor speed "
-        "(coning 2.11 deg) to 0.1 %. solver_modal's second-order (moderate-deflection) beam leaves out terms of "
-        "relative size slope^2 ~ 0.5 % at a 0.07-rad static slope; solver_fem's beams are geometrically exact. "
-        "Flutter speeds agree (181.4 / 180.9 kt)."),
-}
-"""Sub-cases whose all-modes parity fails for a cause found and stated; strict, so a fix shows as XPASS."""
+KNOWN_DIFFERENCES = {sub: known.cause for sub, known in load_known_differences(known_subcases=set(SUBCASES)).items()}
+"""Sub-cases whose all-modes parity fails for a cause found and stated (cases/data/paper/known_differences.toml);
+strict, so a fix shows as XPASS."""
 
 
 def _params():

@@ -1,0 +1,29 @@
+"""cases/data/paper/known_differences.toml: every entry names real paper sub-cases, each once, with its cause and
+evidence; a malformed file is refused naming the entry and the problem."""
+
+import pytest
+
+from cases import paper_cases
+from compare.known_differences import KnownDifferenceError, load_known_differences
+
+
+def test_the_paper_file_names_real_subcases_with_a_cause_and_its_evidence():
+    subcases = {s.id for case in paper_cases() for s in case.subcases}
+    known = load_known_differences(known_subcases=subcases)
+    assert "fig12_precone[precone_deg=5.0]" in known
+    assert all(k.cause and k.evidence for k in known.values())
+
+
+@pytest.mark.parametrize("text,problem", [
+    ('[[difference]]\nsubcases = ["a"]\ncause = "x"\n', "missing evidence"),
+    ('[[difference]]\nsubcases = ["a"]\ncause = "x"\nevidence = "y"\nwhy = "z"\n', "unknown field(s) why"),
+    ('[[difference]]\nsubcases = []\ncause = "x"\nevidence = "y"\n', "non-empty list"),
+    ('[[difference]]\nsubcases = ["a", "a"]\ncause = "x"\nevidence = "y"\n', "a is listed twice"),
+    ('[[difference]]\nsubcases = ["nosuch"]\ncause = "x"\nevidence = "y"\n', "no sub-case 'nosuch'"),
+])
+def test_a_malformed_file_is_refused_naming_the_entry(tmp_path, text, problem):
+    path = tmp_path / "known.toml"
+    path.write_text(text)
+    with pytest.raises(KnownDifferenceError, match="known.toml: difference #1: ") as caught:
+        load_known_differences(path, known_subcases={"a"})
+    assert problem in str(caught.value)
