@@ -93,12 +93,17 @@ def _text(item: dict, name: str, path: Path, key: str, required: bool = True) ->
     return value
 
 
-def _alternative(item: Any, assumption: str, path: Path, key: str) -> Alternative:
+def _check_table(item: Any, allowed: set[str], what: str, path: Path, key: str) -> None:
+    """A TOML table (``what`` names it in the message) whose keys are all ``allowed``."""
     if not isinstance(item, dict):
-        raise CaseError(path, key, "expected a table ([[assumption.alternative]])")
-    unknown = sorted(set(item) - ALTERNATIVE_KEYS)
+        raise CaseError(path, key, f"expected a table ({what})")
+    unknown = sorted(set(item) - allowed)
     if unknown:
-        raise CaseError(path, f"{key}.{unknown[0]}", f"unknown key; expected one of {sorted(ALTERNATIVE_KEYS)}")
+        raise CaseError(path, f"{key}.{unknown[0]}", f"unknown key; expected one of {sorted(allowed)}")
+
+
+def _alternative(item: Any, assumption: str, path: Path, key: str) -> Alternative:
+    _check_table(item, ALTERNATIVE_KEYS, "[[assumption.alternative]]", path, key)
     name = _text(item, "name", path, key)
     available = item.get("available", True)
     if not isinstance(available, bool):
@@ -115,11 +120,7 @@ def _alternative(item: Any, assumption: str, path: Path, key: str) -> Alternativ
 
 def _record(item: Any, index: int, path: Path, known: list[str]) -> Assumption:
     key = f"assumption[{index}]"
-    if not isinstance(item, dict):
-        raise CaseError(path, key, "expected a table ([[assumption]])")
-    unknown = sorted(set(item) - RECORD_KEYS)
-    if unknown:
-        raise CaseError(path, f"{key}.{unknown[0]}", f"unknown key; expected one of {sorted(RECORD_KEYS)}")
+    _check_table(item, RECORD_KEYS, "[[assumption]]", path, key)
     ident = _text(item, "id", path, key)
     if ident not in known:
         raise CaseError(path, f"{key}.id", f"'{ident}' is not an assumption of ASSUMPTIONS.md (its ids: "

@@ -86,9 +86,8 @@ def sensitivity_outcomes(found: Sequence[Variant], solvers: Sequence[str], cache
     again = [pair for v, c in zip(final, cut, strict=True) for pair, w in zip(v.pairs, c.pairs, strict=True)
              if pair[1] is not w[1]]
     rerun = outcomes_of([r for _, r in again]) if again else []
-    for o in rerun:
-        by_run[(o.subcase_id, o.solver)] = o
-    return final, outcomes + [o for o in more if not any(o.subcase_id == r.id for _, r in again)] + rerun
+    by_run.update({(o.subcase_id, o.solver): o for o in rerun})   # a whole sweep replaces its window's outcome
+    return final, list(by_run.values())
 
 
 def _whole_where_needed(variant: Variant, whole: Variant, solvers: Sequence[str],

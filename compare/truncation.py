@@ -95,33 +95,42 @@ def root(frequency_hz: float, damping_percent: float) -> complex:
     return complex(-zeta * imag / math.sqrt(1.0 - zeta * zeta) if abs(zeta) < 1.0 else -math.inf, imag)
 
 
+def _roots_at(eigen: pd.DataFrame, speed_kt: float) -> np.ndarray:
+    at_speed = eigen[eigen["speed_kt"] == speed_kt] if not eigen.empty else eigen
+    return at_speed["real_per_s"].to_numpy() + 1j * at_speed["imag_rad_per_s"].to_numpy() if len(at_speed) \
+        else np.zeros(0, dtype=complex)
+
+
+def _pairs(rows: list[dict]) -> dict[tuple, dict]:
+    """One sub-case's root rows by (mode, airspeed, quantity)."""
+    return {(r["mode_label"], r["speed_kt"], r["quantity"]): r for r in rows if r["quantity"] != "flutter_speed"}
+
+
+def _original(row: dict, pairs: dict[tuple, dict]) -> tuple[complex, float]:
+    """(the FE root, its distance from the modal root) of a failing frequency or damping row."""
+    value = {q: pairs[(row["mode_label"], row["speed_kt"], q)] for q in ("frequency", "damping")}
+    fem_root = root(value["frequency"][FEM], value["damping"][FEM])
+    return fem_root, abs(root(value["frequency"][MODAL], value["damping"][MODAL]) - fem_root)
+
+
 def explained(failing: list[dict], rows: list[dict], refined_eigen: pd.DataFrame,
               refined_rows: list[dict]) -> list[bool]:
     """For each failing row (of ``rows``, one sub-case's difference rows, all of the rule's pair): whether the
     refined modal run explains it. ``refined_eigen``: that run's eigen rows; ``refined_rows``: the difference rows
     of the refined modal run against the same solver_fem run."""
     refined_flutter = {r["mode_label"]: r["difference"] for r in refined_rows if r["quantity"] == "flutter_speed"}
-    pairs = {(r["mode_label"], r["speed_kt"], r["quantity"]): r for r in rows if r["quantity"] != "flutter_speed"}
+    pairs = _pairs(rows)
     answers = []
     for row in failing:
         if row["quantity"] == "flutter_speed":
             closer = refined_flutter.get(row["mode_label"], math.nan)
             answers.append(bool(abs(closer) <= TRUNCATION_SHRINK * abs(row["difference"])))
             continue
-        value = {q: pairs[(row["mode_label"], row["speed_kt"], q)] for q in ("frequency", "damping")}
-        fem_root = root(value["frequency"][FEM], value["damping"][FEM])
-        original = abs(root(value["frequency"][MODAL], value["damping"][MODAL]) - fem_root)
-        at_speed = refined_eigen[refined_eigen["speed_kt"] == row["speed_kt"]]
-        roots = at_speed["real_per_s"].to_numpy() + 1j * at_speed["imag_rad_per_s"].to_numpy()
-        closest = float(np.min(np.abs(roots - fem_root))) if len(roots) else math.inf
+        fem_root, original = _original(row, pairs)
+        roots = _roots_at(refined_eigen, row["speed_kt"])
+        closest = float(np.min(np.abs(roots - fem_root))) if roots.size else math.inf
         answers.append(bool(np.isfinite(fem_root) and closest <= TRUNCATION_SHRINK * original))
     return answers
-
-
-def _roots_at(eigen: pd.DataFrame, speed_kt: float) -> np.ndarray:
-    at_speed = eigen[eigen["speed_kt"] == speed_kt] if not eigen.empty else eigen
-    return at_speed["real_per_s"].to_numpy() + 1j * at_speed["imag_rad_per_s"].to_numpy() if len(at_speed) \
-        else np.zeros(0, dtype=complex)
 
 
 def explained_by_realization(failing: list[dict], rows: list[dict], refined_modal_eigen: pd.DataFrame,
@@ -131,15 +140,13 @@ def explained_by_realization(failing: list[dict], rows: list[dict], refined_moda
     FE root nearest the FE root and the refined modal root nearest that lie within TRUNCATION_SHRINK of the
     original modal-FE distance. Both realizations are discretizations of one function; a difference that refining
     both removes is theirs, not the formulations'."""
-    pairs = {(r["mode_label"], r["speed_kt"], r["quantity"]): r for r in rows if r["quantity"] != "flutter_speed"}
+    pairs = _pairs(rows)
     answers = []
     for row in failing:
         if row["quantity"] == "flutter_speed":
             answers.append(False)
             continue
-        value = {q: pairs[(row["mode_label"], row["speed_kt"], q)] for q in ("frequency", "damping")}
-        fem_root = root(value["frequency"][FEM], value["damping"][FEM])
-        original = abs(root(value["frequency"][MODAL], value["damping"][MODAL]) - fem_root)
+        fem_root, original = _original(row, pairs)
         fem_roots, modal_roots = (_roots_at(e, row["speed_kt"]) for e in (refined_fem_eigen, refined_modal_eigen))
         if not (np.isfinite(fem_root) and fem_roots.size and modal_roots.size):
             answers.append(False)

@@ -47,3 +47,14 @@ def sibling(name: str):
 def blade_oracle():
     """tests/oracles/rotating_blade_oracle.py, the independent Rayleigh-Ritz rotating blade."""
     return _load("rotating_blade_oracle", ORACLES / "rotating_blade_oracle.py")
+
+
+def assert_stations_alike(stability, relative: float) -> None:
+    """Every azimuth station's fixed-frame M, C, K equal station 0's within ``relative`` of its largest entry (axial
+    flow: the multiblade coefficients are constant in azimuth; a periodic term a wrong transformation left would be
+    O(1) of the entry)."""
+    for which in range(3):
+        reference = stability.station_matrices[0][which]
+        scale = abs(reference).max()
+        for station in stability.station_matrices[1:]:
+            assert abs(station[which] - reference).max() <= relative * scale, which

@@ -16,6 +16,7 @@ import math
 
 import numpy as np
 import pytest
+from rotor_testing import assert_stations_alike
 
 import solver_fem
 from cases import resolve
@@ -110,11 +111,7 @@ def test_fig07_mbc_matrices_are_the_same_at_every_station():
     trim = zero_torque_trim(held, sc, 150.0)
     result = analyze_stability(held, free, sc, trim, coordinate_names(sc), 150.0, by_symmetry=False)
     assert len(result.station_matrices) == 12
-    for which in range(3):
-        reference = result.station_matrices[0][which]
-        scale = np.abs(reference).max()
-        for station in result.station_matrices[1:]:
-            assert np.abs(station[which] - reference).max() <= 1e-6 * scale
+    assert_stations_alike(result, 1e-6)
 
 
 def test_linearization_step_is_read():

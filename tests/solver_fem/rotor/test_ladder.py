@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 import pytest
-from rotor_testing import variant
+from rotor_testing import assert_stations_alike, variant
 from tolerance import assert_near_equal
 
 import solver_fem.fe as fe
@@ -232,14 +232,10 @@ def test_multiblade_matrices_are_the_same_at_every_azimuth_in_axial_flow():
     trim = zero_torque_trim(held, sc, 100.0)
     result = analyze_stability(held, free, sc, trim, coordinate_names(sc), 100.0, by_symmetry=False)
     assert len(result.station_matrices) == 12
-    for which in range(3):
-        reference = result.station_matrices[0][which]
-        scale = np.abs(reference).max()
-        for station in result.station_matrices[1:]:
-            # Rounding noise of the residual's acceleration stage (~3e-12 of the centrifugal loads carried
-            # by the pylon row) divided by the rate step makes ~1e-6 of the largest entry; a periodic
-            # coefficient (a 1/rev gimbal-blade coupling left over by a wrong MBC) would be O(1).
-            assert np.abs(station[which] - reference).max() <= 1e-5 * scale
+    # Rounding noise of the residual's acceleration stage (~3e-12 of the centrifugal loads carried by the pylon
+    # row) divided by the rate step makes ~1e-6 of the largest entry; a periodic coefficient (a 1/rev gimbal-blade
+    # coupling left over by a wrong MBC) would be O(1).
+    assert_stations_alike(result, 1e-5)
 
 
 def _eigenvalues(sc):

@@ -6,6 +6,7 @@ import dataclasses
 import math
 
 import numpy as np
+from panel_layouts import assert_layouts_converge_together
 
 from cases import resolve
 from solver_fem.aero import LiftingLine
@@ -46,10 +47,5 @@ def _trim(spacing: str, panels: int) -> np.ndarray:
 
 
 def test_cosine_and_equal_panels_converge_to_one_trim_as_the_panels_multiply():
-    # both layouts are midpoint rules over one span, each with an O(h^2) error: the difference of their windmill
-    # trims (collective, thrust) quarters when the panel count doubles (measured 3.96 and 3.99 from 17 to 34 to
-    # 68); 3.5-4.5 allows the higher-order terms at 17 panels. About 3 s.
-    gaps = [_trim("cosine", n) - _trim("equal", n) for n in (17, 34, 68)]
-    for coarse, fine in zip(gaps, gaps[1:], strict=False):
-        assert np.all((3.5 < coarse / fine) & (coarse / fine < 4.5)), (coarse, fine)
-    assert np.all(np.abs(gaps[0]) > 1e-4)  # and the alternative does change the trim at the paper's 17 panels
+    # tests/helpers/panel_layouts.py: the trims' difference quarters when the panel count doubles. About 3 s.
+    assert_layouts_converge_together(_trim)
