@@ -21,11 +21,16 @@ class MatchSettings(TrackingSettings):
     """Two modes are one only if their shapes correlate: the FE solver's dense spectrum of modes that barely
     touch the named coordinates (MAC near 0) must not pair on frequency alone."""
     max_frequency_distance: float = 0.2
-    """Two modes are one only if their frequencies agree this well on average (relative; natural frequencies where
-    either mode is an overdamped pair): shapes alone must not pair a mode with another solver's root at twice its
-    frequency. Measured on Figs. 7, 13, 16 and 17: true pairs 0.037 at most (Fig. 7's 94 %-damped regressive
-    gimbal), the 1/rev aerodynamic-state roots solver_modal tables in place of its regressive gimbal at Fig. 16,
-    -45 deg, against solver_fem's gimbal 0.51."""
+    """Two modes are one only if their natural frequencies agree this well on average (relative): shapes alone must
+    not pair a mode with another solver's root at twice its frequency. Measured over the 54 paper sub-cases (1181
+    pairs): true pairs 0.059 at most (Fig. 16 -45 deg's regressive gimbal; on damped frequencies they reach 0.27);
+    the 1/rev aerodynamic-state root solver_modal once tabled in place of its regressive gimbal at Fig. 16, -45 deg,
+    against solver_fem's gimbal 0.51 on damped frequencies (the test puts them 0.43 apart on natural ones)."""
+    natural_frequencies: bool = True
+    """Pair on natural frequencies |lambda|: near critical damping the damped frequency omega_n sqrt(1 - zeta^2)
+    says little about which mode a root is (d omega_d / omega_d = -zeta^2 / (1 - zeta^2) d zeta / zeta: 24x at 98 %
+    critical). Fig. 15, 975 lb/in: the 98 %-damped regressive gimbal, damped 0.46 vs 0.57 Hz in the two solvers
+    (0.2-0.27 apart, so it went unpaired), natural 3.18 vs 3.21 Hz (1.3 %)."""
 
 
 def _cells(tracks: ModeTracks, k: int) -> Cells:

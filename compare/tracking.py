@@ -51,6 +51,10 @@ class TrackingSettings:
     """Two real roots at one speed are one overdamped mode when their shapes correlate at least this well (the
     two real roots of a heavily damped mode share its shape; 0.8 leaves room for the coupling that makes them
     differ as they separate)."""
+    natural_frequencies: bool = False
+    """Measure frequency distances on natural frequencies |lambda| everywhere, not only where a cell is an
+    overdamped pair. Tracking follows damped frequencies (what it was measured on); pairing one solver's modes with
+    another's sets it (compare.matching)."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -102,8 +106,8 @@ class Cells:
 
 def frequency_distance(a: Cells, b: Cells, settings: TrackingSettings) -> np.ndarray:
     """Relative frequency distance of each cell a from each cell b: damped frequencies, or natural ones on both
-    sides where either cell is an overdamped pair."""
-    natural = a.pair[:, None] | b.pair[None, :]
+    sides where either cell is an overdamped pair (everywhere with settings.natural_frequencies)."""
+    natural = a.pair[:, None] | b.pair[None, :] | settings.natural_frequencies
     fa = np.where(natural, a.natural_hz[:, None], a.frequency_hz[:, None])
     fb = np.where(natural, b.natural_hz[None, :], b.frequency_hz[None, :])
     return np.abs(fa - fb) / np.maximum(np.maximum(fa, fb), settings.frequency_floor_hz)

@@ -83,12 +83,14 @@ def test_a_mode_with_no_named_motion_is_unnamed(pylon_subcase, make_eigen, mode_
 
 
 def test_a_root_at_twice_the_frequency_is_not_paired_on_shape(pylon_subcase, make_eigen, mode_factory):
-    # Fig. 16 at -45 deg: solver_modal lacks its heavily damped regressive gimbal and tables a root of similar
-    # shape at twice its frequency (relative distance 0.5): shapes alone paired them and gave it the name
+    # Fig. 16 at -45 deg: solver_modal lacked its heavily damped regressive gimbal and tabled a 1/rev root of
+    # similar shape, near twice its natural frequency: shapes alone paired them and gave it the name. The gimbal
+    # as at delta3 -45 deg (-31.4 + 31.5i: 0.405/rev damped, 70.6 % critical, 0.573/rev natural); the 1/rev root
+    # 15 % critical (1.011/rev natural): natural frequencies 0.43 apart
     pylon = mode_factory(lambda v: 6.0, lambda v: 0.03, lambda v: {"pylon_pitch": 1.0})
-    gimbal = mode_factory(lambda v: 0.4 * ROTOR_HZ, lambda v: 0.8, lambda v: {"gimbal_1c": 1.0, "gimbal_1s": 1j})
-    double = mode_factory(lambda v: 0.8 * ROTOR_HZ, lambda v: 0.15, lambda v: {"gimbal_1c": 1.0, "gimbal_1s": 1j,
-                                                                                 "pylon_pitch": 0.1})
+    gimbal = mode_factory(lambda v: 0.405 * ROTOR_HZ, lambda v: 0.706, lambda v: {"gimbal_1c": 1.0, "gimbal_1s": 1j})
+    double = mode_factory(lambda v: ROTOR_HZ, lambda v: 0.15, lambda v: {"gimbal_1c": 1.0, "gimbal_1s": 1j,
+                                                                          "pylon_pitch": 0.1})
     modal = make_eigen(pylon_subcase, [pylon, double], SPEEDS, "modal")
     fem = make_eigen(pylon_subcase, [pylon, gimbal], SPEEDS, "fem")
     analysis = analyze_subcase(pylon_subcase, {"modal": modal, "fem": fem})
@@ -97,6 +99,24 @@ def test_a_root_at_twice_the_frequency_is_not_paired_on_shape(pylon_subcase, mak
     assert all(len(t) == 1 for label, t in tracks.items() if label != "pylon_pitch"), tracks
     gimbal_fem = [label for label, t in tracks.items() if "fem" in t and label != "pylon_pitch"]
     assert gimbal_fem == ["gimbal_regressive"]
+
+
+def test_a_heavily_damped_mode_is_paired_on_its_natural_frequency(pylon_subcase, make_eigen, mode_factory):
+    # Fig. 15 at 975 lb/in: the 98-99 %-damped regressive gimbal, natural frequency 1.3 % apart in the two solvers,
+    # damped frequency 0.2-0.27 apart; paired on damped frequencies it went unpaired (and, below 2/rev, failed)
+    pylon = mode_factory(lambda v: 6.0, lambda v: 0.03, lambda v: {"pylon_pitch": 1.0})
+    shape = lambda v: {"gimbal_1c": 1.0, "gimbal_1s": 1j, "pylon_pitch": 0.05}  # noqa: E731
+
+    def gimbal(natural_hz, zeta):
+        return mode_factory(lambda v: natural_hz * np.sqrt(1 - zeta**2), lambda v: zeta, shape)
+
+    modal = make_eigen(pylon_subcase, [pylon, gimbal(3.18, 0.99)], SPEEDS, "modal")
+    fem = make_eigen(pylon_subcase, [pylon, gimbal(3.21, 0.98)], SPEEDS, "fem")
+    damped = [e.loc[e["frequency_hz"] < 1.0, "frequency_hz"].unique() for e in (modal, fem)]
+    np.testing.assert_allclose(np.concatenate(damped), [0.449, 0.639], atol=1e-3)   # the premise: 0.3 apart
+    analysis = analyze_subcase(pylon_subcase, {"modal": modal, "fem": fem})
+    assert {m.label: set(m.track) for m in analysis.modes} == {
+        "pylon_pitch": {"modal", "fem"}, "gimbal_regressive": {"modal", "fem"}}
 
 
 def test_a_low_root_only_one_solver_has_is_counted(mode_factory, make_eigen, wing_subcase):
