@@ -136,7 +136,7 @@ def compare_run(tables: RunTables, tolerances: Tolerances = Tolerances(), solver
     if refine is not None:
         hashes = dict(zip(runs["subcase_id"], runs["model_hash"]))
         same = {sub_id: rows for sub_id, rows in rows_of.items() if model_hash(subcases[sub_id]) == hashes[sub_id]}
-        _explain_truncation(same, subcases, tables.eigen, refine, tolerances, solvers[0])
+        _explain_truncation(same, subcases, analyses, tables.eigen, refine, tolerances, solvers[0])
     flutter_rows, difference, summary = [], [], []
     for case in cases.values():
         members = [s for s in case.subcases if s.id in analyses]
@@ -158,8 +158,8 @@ def compare_run(tables: RunTables, tolerances: Tolerances = Tolerances(), solver
         campbell=campbell_table(list(analyses.values())))
 
 
-def _explain_truncation(rows_of: dict[str, list[dict]], subcases: dict, eigen: pd.DataFrame, refine: Refine,
-                        tolerances: Tolerances, baseline: str) -> None:
+def _explain_truncation(rows_of: dict[str, list[dict]], subcases: dict, analyses: dict[str, SubcaseAnalysis],
+                        eigen: pd.DataFrame, refine: Refine, tolerances: Tolerances, baseline: str) -> None:
     """Mark the failing rows that refining the discretizations explains (compare.truncation) with EXPLAINED_BY:
     'truncation' where solver_modal's refined run does, 'aero_realization' where, with unsteady aerodynamics,
     that and solver_fem's refined C(k) at the row's airspeed together do."""
@@ -169,6 +169,9 @@ def _explain_truncation(rows_of: dict[str, list[dict]], subcases: dict, eigen: p
     if not failing:
         return
     refined = refine(truncation.MODAL, [truncation.refined_modal(subcases[sub_id]) for sub_id in failing])
+    pair = (truncation.MODAL, truncation.FEM)
+    roots = {sub_id: truncation.cell_roots(analyses[sub_id], {s: _eigen_of(eigen, sub_id, s) for s in pair})
+             for sub_id in failing}
     left: dict[str, list[dict]] = {}
     modal_of = {}
     for sub_id, rows in failing.items():
@@ -180,7 +183,7 @@ def _explain_truncation(rows_of: dict[str, list[dict]], subcases: dict, eigen: p
         order = sorted(own, key=lambda s: s != baseline)
         analysis = analyze_subcase(subcases[sub_id], {s: own[s] for s in order}, baseline=baseline)
         refined_rows = difference_rows(analysis, tolerances)
-        for row, answer in zip(rows, truncation.explained(rows, rows_of[sub_id], modal, refined_rows)):
+        for row, answer in zip(rows, truncation.explained(rows, roots[sub_id], modal, refined_rows)):
             if answer:
                 row[EXPLAINED_BY] = "truncation"
             elif row["quantity"] != "flutter_speed" and truncation.realization_applies(subcases[sub_id]):
@@ -191,7 +194,7 @@ def _explain_truncation(rows_of: dict[str, list[dict]], subcases: dict, eigen: p
     fem = refine(truncation.FEM, [truncation.refined_fem(subcases[sub_id], speeds[sub_id]) for sub_id in left])
     for sub_id, rows in left.items():
         fem_rows = _eigen_of(fem, sub_id, truncation.FEM) if not fem.empty else pd.DataFrame()
-        for row, answer in zip(rows, truncation.explained_by_realization(rows, rows_of[sub_id], modal_of[sub_id],
+        for row, answer in zip(rows, truncation.explained_by_realization(rows, roots[sub_id], modal_of[sub_id],
                                                                        fem_rows)):
             if answer:
                 row[EXPLAINED_BY] = "aero_realization"

@@ -24,11 +24,14 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Mapping
 
 import numpy as np
 import pandas as pd
 
 from cases.loader import SubCase
+
+from .analysis import SubcaseAnalysis
 
 MODAL, FEM = "modal", "fem"
 """The pair the rule is about: the modal-reduction solver and the full finite-element solver."""
@@ -87,12 +90,28 @@ def refined_modal(subcase: SubCase) -> SubCase:
     return dataclasses.replace(subcase, numerics=dataclasses.replace(subcase.numerics, modal=modal))
 
 
-def root(frequency_hz: float, damping_percent: float) -> complex:
-    """The eigenvalue (1/s) of a root given as damped frequency and damping ratio (-real / |root|); an
-    overdamped or undamped-infinite one has no finite root (-inf)."""
-    zeta = damping_percent / 100.0
-    imag = 2.0 * math.pi * frequency_hz
-    return complex(-zeta * imag / math.sqrt(1.0 - zeta * zeta) if abs(zeta) < 1.0 else -math.inf, imag)
+CellRoots = Mapping[tuple[str, str, float], complex]
+"""(solver, mode label, airspeed) -> that solver's root of the mode there, from its eigen table (the least damped
+root of an overdamped pair): the roots a failing row compares, where its frequency and damping (damped or natural,
+a real root's frequency 0) do not always give them back."""
+
+
+def cell_roots(analysis: SubcaseAnalysis, eigen: Mapping[str, pd.DataFrame]) -> dict[tuple[str, str, float], complex]:
+    """CellRoots of one sub-case's analysis and the solvers' eigen tables it was built from."""
+    roots = {}
+    for solver, table in eigen.items():
+        if solver not in analysis.tracks:
+            continue
+        table = table.reset_index(drop=True)
+        values = table["real_per_s"].to_numpy(float) + 1j * table["imag_rad_per_s"].to_numpy(float)
+        tracks = analysis.tracks[solver]
+        for mode in analysis.modes:
+            if solver not in mode.track:
+                continue
+            rows = tracks.row[:, mode.track[solver]]
+            for speed, row in zip(tracks.speeds_kt[rows >= 0], rows[rows >= 0]):
+                roots[(solver, mode.label, float(speed))] = complex(values[row])
+    return roots
 
 
 def _roots_at(eigen: pd.DataFrame, speed_kt: float) -> np.ndarray:
@@ -101,54 +120,47 @@ def _roots_at(eigen: pd.DataFrame, speed_kt: float) -> np.ndarray:
         else np.zeros(0, dtype=complex)
 
 
-def _pairs(rows: list[dict]) -> dict[tuple, dict]:
-    """One sub-case's root rows by (mode, airspeed, quantity)."""
-    return {(r["mode_label"], r["speed_kt"], r["quantity"]): r for r in rows if r["quantity"] != "flutter_speed"}
+def _original(row: dict, roots: CellRoots) -> tuple[complex, float]:
+    """(the FE root, its distance from the modal root) of a failing frequency or damping row (nan without both)."""
+    key = (row["mode_label"], float(row["speed_kt"]))
+    fem_root, modal_root = roots.get((FEM, *key), complex(math.nan)), roots.get((MODAL, *key), complex(math.nan))
+    return fem_root, abs(modal_root - fem_root)
 
 
-def _original(row: dict, pairs: dict[tuple, dict]) -> tuple[complex, float]:
-    """(the FE root, its distance from the modal root) of a failing frequency or damping row."""
-    value = {q: pairs[(row["mode_label"], row["speed_kt"], q)] for q in ("frequency", "damping")}
-    fem_root = root(value["frequency"][FEM], value["damping"][FEM])
-    return fem_root, abs(root(value["frequency"][MODAL], value["damping"][MODAL]) - fem_root)
-
-
-def explained(failing: list[dict], rows: list[dict], refined_eigen: pd.DataFrame,
-              refined_rows: list[dict]) -> list[bool]:
-    """For each failing row (of ``rows``, one sub-case's difference rows, all of the rule's pair): whether the
-    refined modal run explains it. ``refined_eigen``: that run's eigen rows; ``refined_rows``: the difference rows
-    of the refined modal run against the same solver_fem run."""
+def explained(failing: list[dict], roots: CellRoots, refined_eigen: pd.DataFrame,
+                refined_rows: list[dict]) -> list[bool]:
+    """For each failing row (one sub-case's difference rows of the rule's pair; ``roots`` its CellRoots): whether
+    the refined modal run explains it. ``refined_eigen``: that run's eigen rows; ``refined_rows``: the difference
+    rows of the refined modal run against the same solver_fem run."""
     refined_flutter = {r["mode_label"]: r["difference"] for r in refined_rows if r["quantity"] == "flutter_speed"}
-    pairs = _pairs(rows)
     answers = []
     for row in failing:
         if row["quantity"] == "flutter_speed":
             closer = refined_flutter.get(row["mode_label"], math.nan)
             answers.append(bool(abs(closer) <= TRUNCATION_SHRINK * abs(row["difference"])))
             continue
-        fem_root, original = _original(row, pairs)
-        roots = _roots_at(refined_eigen, row["speed_kt"])
-        closest = float(np.min(np.abs(roots - fem_root))) if roots.size else math.inf
-        answers.append(bool(np.isfinite(fem_root) and closest <= TRUNCATION_SHRINK * original))
+        fem_root, original = _original(row, roots)
+        refined = _roots_at(refined_eigen, row["speed_kt"])
+        closest = float(np.min(np.abs(refined - fem_root))) if refined.size else math.inf
+        answers.append(bool(closest <= TRUNCATION_SHRINK * original))
     return answers
 
 
-def explained_by_realization(failing: list[dict], rows: list[dict], refined_modal_eigen: pd.DataFrame,
+def explained_by_realization(failing: list[dict], roots: CellRoots, refined_modal_eigen: pd.DataFrame,
                              refined_fem_eigen: pd.DataFrame) -> list[bool]:
     """The second test, for the root rows the first leaves (flutter speeds need whole sweeps and stay as they
     are): with both solvers' C(k) refined (REFINED_MODAL_AERO with the refined basis, REFINED_FEM_AERO), the refined
     FE root nearest the FE root and the refined modal root nearest that lie within TRUNCATION_SHRINK of the
     original modal-FE distance. Both realizations are discretizations of one function; a difference that refining
     both removes is theirs, not the formulations'."""
-    pairs = _pairs(rows)
     answers = []
     for row in failing:
         if row["quantity"] == "flutter_speed":
             answers.append(False)
             continue
-        fem_root, original = _original(row, pairs)
+        fem_root, original = _original(row, roots)
         fem_roots, modal_roots = (_roots_at(e, row["speed_kt"]) for e in (refined_fem_eigen, refined_modal_eigen))
-        if not (np.isfinite(fem_root) and fem_roots.size and modal_roots.size):
+        if not (np.isfinite(original) and fem_roots.size and modal_roots.size):
             answers.append(False)
             continue
         fem_refined = fem_roots[np.argmin(np.abs(fem_roots - fem_root))]
