@@ -352,8 +352,8 @@ LOW_BAND_PER_REV = 2.0
 """The band every solver must resolve alike: below 2/rev lie the airframe modes and the rotor's first flap, lag
 and gimbal modes in the fixed frame, which whirl flutter is made of. A root there that one solver has and the
 other lacks is a lost or spurious mode, and fails parity (before this rule solver_modal dropped its gimbal
-regressive root at delta3 -45 deg unseen; over the 54 paper sub-cases it now finds one such root: Fig. 15 at
-975 lb/in, the 98-99 %-damped gimbal regressive, which the two solvers' labels split)."""
+regressive root at delta3 -45 deg unseen; over the 54 paper sub-cases it found one more: Fig. 15 at 975 lb/in, the
+98-99 %-damped gimbal regressive, left unpaired while pairing used damped frequencies (compare.matching); none now)."""
 
 
 def unmatched_low_roots(analysis: SubcaseAnalysis, solvers: Sequence[str]) -> int:
