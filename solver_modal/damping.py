@@ -13,8 +13,7 @@ import math
 import numpy as np
 import scipy.linalg
 
-from cases import UnsupportedFeature
-
+from .eigen import massless_coordinates
 from .geometry import SystemModel
 from .linearization import BladeLinearization, _sym, instant_matrices
 
@@ -37,13 +36,20 @@ def rotor_damping_rotating(model: SystemModel, lin: BladeLinearization, moments=
     Kg[:2, :2] += r.gimbal_spring * np.eye(2)
     if r.damping_ratio == 0.0:
         return np.zeros((nt, nt))
-    try:
-        w2, phi = scipy.linalg.eigh(_sym(Kg), _sym(Mg))
-    except np.linalg.LinAlgError:
-        raise UnsupportedFeature("solver_modal", "?", "rotor structural damping with a massless rotor degree "
-                                 "of freedom (zero section inertia with free feathering)") from None
-    omega = np.sqrt(np.clip(w2, 0.0, None))
+    omega, phi = _rotating_modes(Mg, Kg)
     Mphi = Mg @ phi
     return Mphi @ np.diag(2 * r.damping_ratio * omega) @ Mphi.T
 
 
+def _rotating_modes(M: np.ndarray, K: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Frequencies and mass-normalized shapes of the undamped symmetric problem. Massless coordinates (a rigid
+    blade's feathering without section inertias) follow the others statically, x_0 = -K_00^-1 K_0r x_r: the
+    modes are those of the condensed problem, and M phi is zero on x_0, so the damping leaves those rows empty."""
+    massless = massless_coordinates(M)
+    z, r = np.flatnonzero(massless), np.flatnonzero(~massless)
+    K, M = _sym(K), _sym(M)
+    follow = -np.linalg.solve(K[np.ix_(z, z)], K[np.ix_(z, r)])
+    w2, phi_r = scipy.linalg.eigh(K[np.ix_(r, r)] + K[np.ix_(r, z)] @ follow, M[np.ix_(r, r)])
+    phi = np.zeros((M.shape[0], r.size))
+    phi[r], phi[z] = phi_r, follow @ phi_r
+    return np.sqrt(np.clip(w2, 0.0, None)), phi

@@ -99,9 +99,10 @@ def check_supported(case: SubCase, lock_feathering: bool = False) -> None:
         refuse.append("a rigid pitch link (infinite stiffness)")
     if lock_feathering and (m.rotor.load_path != "single" or m.rotor.blade_model != "rigid"):
         refuse.append("lock_feathering (a verification set-up of the rigid single load path)")
-    if not lock_feathering and m.rotor.section_flap_inertia_lb_s2 == 0.0 \
-            and m.rotor.section_chord_inertia_lb_s2 == 0.0:
-        refuse.append("zero section inertias with free feathering (a massless feathering degree of freedom)")
+    if (case.numerics.modal.floquet and not lock_feathering and m.rotor.section_flap_inertia_lb_s2 == 0.0
+            and m.rotor.section_chord_inertia_lb_s2 == 0.0):
+        refuse.append("Floquet exponents with zero section inertias (a massless feathering degree of freedom has "
+                      "no state of its own in the monodromy matrix)")
     unread = ModalNumerics().stability_harmonics
     if case.numerics.modal.stability_harmonics != unread:
         refuse.append(f"numerics.modal.stability_harmonics = {case.numerics.modal.stability_harmonics} (not read: "

@@ -303,10 +303,13 @@ def test_summed_moment_matrices_equal_the_point_by_point_equations(name, rotatin
         np.testing.assert_allclose(a, b, rtol=0, atol=1e-11 * np.max(np.abs(b)))
 
 
-def test_massless_feathering_is_refused_up_front():
+def test_floquet_with_massless_feathering_is_refused_up_front():
+    """Constant coefficients condense the massless feathering (test_modal_massless_feathering.py); the monodromy
+    matrix has no state for it."""
     from cases import UnsupportedFeature
 
-    sc = variant(subcase(FIG3), rotor=dict(section_flap_inertia_lb_s2=0.0, section_chord_inertia_lb_s2=0.0))
+    sc = variant(subcase(FIG3), rotor=dict(section_flap_inertia_lb_s2=0.0, section_chord_inertia_lb_s2=0.0),
+                 numerics=dict(floquet=True))
     with pytest.raises(UnsupportedFeature, match="massless feathering"):
         solver_modal.analyze(sc)
 
