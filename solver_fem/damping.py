@@ -59,13 +59,34 @@ def rotor_damping(rotor: FeRotor, state: fe.State, zeta: float):
     return result
 
 
+MASSLESS_FRACTION = 1e-12
+"""Principal masses below this fraction of the largest are zero: a rigid blade without section inertias has no
+inertia about its pitch axis, and the assembled rotor mass shows that direction at round-off (measured 6e-16 of
+12 lb-s^2-in on Fig. 6, 1e-16 on Fig. 3); the lightest real one, 1.8e-4 lb-s^2-in, is 1.5e-5 of it."""
+
+
 def modal_damping(mass: np.ndarray, stiffness: np.ndarray, zeta: float) -> tuple[np.ndarray, np.ndarray]:
     """(C, omega): C = M Phi diag(2 zeta omega_i) Phi^T M on the modes of the symmetric parts of M and K (Phi
     mass-normalized), and the modes' frequencies (rad/s, negative eigenvalues clipped to 0). The definition of
-    the rotor's structural damping, shared with the minimal-coordinate test oracle."""
+    the rotor's structural damping, shared with the minimal-coordinate test oracle.
+
+    A massless direction of M (principal mass below MASSLESS_FRACTION) has no mode of its own: it follows the
+    others statically, and the modes are those of the problem condensed on the massive principal directions
+    (omega then lists those alone). M is taken with its massless principal masses at zero, so C does not act
+    along them."""
     mass = 0.5 * (mass + mass.T)
     stiffness = 0.5 * (stiffness + stiffness.T)
-    values, shapes = la.eigh(stiffness, mass)
+    principal, axes = la.eigh(mass)
+    massless = principal <= MASSLESS_FRACTION * principal.max()
+    if not massless.any():
+        values, shapes = la.eigh(stiffness, mass)
+    else:
+        heavy, light = axes[:, ~massless], axes[:, massless]
+        follow = -np.linalg.solve(light.T @ stiffness @ light, light.T @ stiffness @ heavy)
+        along = heavy + light @ follow                    # the massive directions with the massless ones following
+        values, reduced = la.eigh(along.T @ stiffness @ along, np.diag(principal[~massless]))
+        shapes = along @ reduced
+        mass = (heavy * principal[~massless]) @ heavy.T
     omega = np.sqrt(np.clip(values, 0.0, None))
     mp = mass @ shapes
     return (mp * (2.0 * zeta * omega)) @ mp.T, omega

@@ -30,7 +30,7 @@ import solver_fem.fe as fe
 from cases.loader import SubCase
 from cases.results import multiblade_parts, parse_coordinate
 from solver_fem import blade_measures, mbc
-from solver_fem.damping import rotor_damping
+from solver_fem.damping import MASSLESS_FRACTION, rotor_damping
 from solver_fem.fe.rotations import skew
 from solver_fem.fe_rotor import FeRotor, stability_state
 from solver_fem.rotor_coordinates import ConstraintSystem
@@ -55,6 +55,12 @@ its frame. The march converges its increments to about 1e-8 in per step, which l
 (gamma h) ~ 2e-7 Omega and rate-derivative noise of ~1e-8 / (beta h^2) ~ 4e-6 Omega^2 (measured 3e-9 and
 1.6e-6 on the elastic rotor); rates this small change the tangents through their gyroscopic and Coriolis
 products by (v / (Omega L)) ~ 2e-8 relative."""
+
+INFINITE_ROOT_BETA = 1e-12
+"""QZ's beta (relative to alpha) below which a root of the descriptor form is infinite (a massless
+direction's): with B's massless rows zero exactly, beta comes out at round-off (measured ~1e-17 relative on
+Fig. 3 and Fig. 6), while a finite root beta / alpha = 1 / lambda is above 1e-12 up to 1e12 1/s, far beyond
+any rigid-rotor root (below 1e4 1/s)."""
 
 ELASTIC_EIGEN_LIMIT_HZ = 1000.0
 """The elastic rotor's eigen table lists its roots up to 1 kHz. That holds, with margin, every blade mode a
@@ -348,7 +354,12 @@ def eigen_roots(mass, damping, stiffness, frequency_limit_hz=None, states=None):
     n_s = 0 if states is None else states[3].shape[0]
     size = 2 * n + n_s
     if frequency_limit_hz is None or size <= 2 * EIGEN_ROOTS_FIRST_REQUEST:
-        values, vectors = np.linalg.eig(state_space(mass, damping, stiffness, states))
+        left, singular, right = la.svd(mass)
+        massless = singular <= MASSLESS_FRACTION * singular[0]
+        if massless.any():
+            values, vectors = descriptor_roots((left, singular * ~massless, right.T), damping, stiffness, states)
+        else:
+            values, vectors = np.linalg.eig(state_space(mass, damping, stiffness, states))
         keep = (np.ones(values.size, dtype=bool) if frequency_limit_hz is None
                 else np.abs(values) <= 2 * math.pi * frequency_limit_hz)
         return values[keep], vectors[:n, keep]
@@ -389,7 +400,37 @@ def eigen_roots(mass, damping, stiffness, frequency_limit_hz=None, states=None):
         wanted *= 2
 
 
+def descriptor_roots(mass_svd, damping, stiffness, states=None):
+    """(finite eigenvalues, displacement parts of their eigenvectors) of the first-order form when the mass
+    M = U diag(sigma) V^T has zero singular values (massless directions, solver_fem.damping; the fixed-frame M
+    is not symmetric, so its null space comes from the SVD): with x = V y and the equations projected on U, the
+    pencil A - lambda B, B = diag(I, diag(sigma), I), has B's massless rows zero exactly; QZ gives each massless
+    direction one or two infinite roots (beta = 0: two where the direction is algebraic, one where its rate
+    enters), which are dropped; fewer than one per direction is an error."""
+    u, sigma, v = mass_svd
+    n = sigma.size
+    n_s = 0 if states is None else states[3].shape[0]
+    a = np.zeros((2 * n + n_s, 2 * n + n_s))
+    a[:n, n:2 * n] = np.eye(n)
+    a[n:2 * n, :n], a[n:2 * n, n:2 * n] = -(u.T @ stiffness @ v), -(u.T @ damping @ v)
+    b = np.eye(2 * n + n_s)
+    b[n:2 * n, n:2 * n] = np.diag(sigma)
+    if states is not None:
+        force, angle, angle_rate, own = states
+        a[n:2 * n, 2 * n:] = -(u.T @ force)
+        a[2 * n:, :n], a[2 * n:, n:2 * n], a[2 * n:, 2 * n:] = angle @ v, angle_rate @ v, own
+    (alpha, beta), vectors = la.eig(a, b, homogeneous_eigvals=True)
+    infinite = np.abs(beta) <= INFINITE_ROOT_BETA * np.abs(alpha)
+    directions = np.count_nonzero(sigma == 0.0)
+    if infinite.sum() < directions:
+        raise ArithmeticError(f"{infinite.sum()} infinite roots for {directions} massless directions")
+    return alpha[~infinite] / beta[~infinite], v @ vectors[:n, ~infinite]
+
+
 def state_space(mass, damping, stiffness, states=None):
+    singular = la.svdvals(mass)
+    if singular[-1] <= MASSLESS_FRACTION * singular[0]:
+        raise ArithmeticError("a massless direction has no explicit first-order form (Floquet exponents need one)")
     minv_k = np.linalg.solve(mass, stiffness)
     minv_c = np.linalg.solve(mass, damping)
     n = mass.shape[0]
