@@ -71,6 +71,15 @@ class FeRotor(CoordinateOrder):
     drive: DriveJoints | None = None      # the driven shaft joints alone (the first constraint rows), or None
     damping_group: fe.LinearDamping | None = None
     collective_rad: float = 0.0
+    bearings: tuple = ()                  # the blade bearings' fe.Connectors groups
+
+    def springs_at_rest(self, state: fe.State) -> None:
+        """Rest every pitch link and blade bearing at a state of this rotor's nodes, at the collective set
+        (rotor.spring_rest = "trim", assumption A-SPRINGS): no spring is loaded there. The gimbal spring, untilted
+        in axial flow, and the rigid components keep their rest."""
+        springs = list(self.bearings) + ([self.control.links] if self.control is not None else [])
+        for group in springs:
+            group.rest_at(state.positions, state.rotations)
 
     # ----- layout ----------------------------------------------------------------------------------------------
     @property
@@ -332,10 +341,8 @@ def build_fe_rotor(subcase: SubCase, *, airframe: str = "case", lock_feathering:
 
     # joints: the driven shaft joints first (rotor constraint rows first, airframe rows after them)
     drive = add_gimbal_and_swashplate(model, nodes, rotor, frame, 0.0 if held else s * omega, held)
-    if elastic_blades:
-        add_elastic_blade_bearings(model, nodes, rotor)
-    else:
-        add_rigid_blade_bearings(model, nodes, rotor, spans, leads, lock_feathering)
+    bearings = (add_elastic_blade_bearings(model, nodes, rotor) if elastic_blades
+                else add_rigid_blade_bearings(model, nodes, rotor, spans, leads, lock_feathering))
     control = None if lock_feathering else add_pitch_links(model, nodes, rotor.pitch_link, spans, leads, center,
                                                            math.radians(rotor.precone_deg), s)
     line = LiftingLine.from_case(rotor, m.aero, op, subcase.numerics.fem.aero_lag_states)
@@ -349,7 +356,7 @@ def build_fe_rotor(subcase: SubCase, *, airframe: str = "case", lock_feathering:
                    radius_in=rotor.radius_in, twist_rad=twist, frame=frame, nodes=nodes, spans=spans, leads=leads,
                    airframe=airframe_model, airframe_held=held,
                    coordinates=BladeCoordinateLayout.of(blades, rotor.load_path, lock_feathering),
-                   aero=aero, control=control, elastic=elastic, drive=drive)
+                   aero=aero, control=control, elastic=elastic, drive=drive, bearings=bearings)
 
 
 def stability_state(trim_model: FeRotor, free_model: FeRotor, state: fe.State, reference=None):

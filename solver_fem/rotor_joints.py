@@ -95,29 +95,29 @@ def _bearing_stiffness(bearing: Bearing):
 
 
 def add_rigid_blade_bearings(model: fe.Model, nodes: RotorNodes, rotor: Rotor, spans, leads,
-                             lock_feathering: bool = False) -> None:
+                             lock_feathering: bool = False) -> tuple[fe.Connectors, ...]:
     """Hub-to-body bearings of rigid blades: the single load path's pitch bearing (rigid but feathering) or
     the dual load path's inner and outer bearings, in blade axes (span, lead, span x lead); the hub node is
-    the hub center, where the spans start."""
+    the hub center, where the spans start. Returns the connector groups."""
     bodies = [b.body for b in nodes.blades]
     pairs = [[nodes.hub, body] for body in bodies]
     axes = np.stack([np.stack([spans[k], leads[k], np.cross(spans[k], leads[k])], axis=1) for k in range(len(bodies))])
     body_at = model.reference_positions[bodies] - model.reference_positions[nodes.hub]
     if rotor.load_path == "single":
         feather = INF if lock_feathering else rotor.single_load_path.feathering_stiffness_in_lb_per_rad
-        model.add(fe.Connectors(model, pairs, [INF, INF, INF, feather, INF, INF], axes=axes, offset_a=body_at))
-        return
-    for bearing in (rotor.dual_load_path.inner_bearing, rotor.dual_load_path.outer_bearing):
-        model.add(fe.Connectors(model, pairs, _bearing_stiffness(bearing), axes=axes,
-                                offset_a=bearing.station_in * spans,
-                                offset_b=bearing.station_in * spans - body_at))
+        return (model.add(fe.Connectors(model, pairs, [INF, INF, INF, feather, INF, INF], axes=axes,
+                                        offset_a=body_at)),)
+    return tuple(model.add(fe.Connectors(model, pairs, _bearing_stiffness(bearing), axes=axes,
+                                         offset_a=bearing.station_in * spans,
+                                         offset_b=bearing.station_in * spans - body_at))
+                 for bearing in (rotor.dual_load_path.inner_bearing, rotor.dual_load_path.outer_bearing))
 
 
-def add_elastic_blade_bearings(model: fe.Model, nodes: RotorNodes, rotor: Rotor) -> None:
+def add_elastic_blade_bearings(model: fe.Model, nodes: RotorNodes, rotor: Rotor) -> tuple[fe.Connectors, ...]:
     """The inner and outer bearings of elastic blades (the yoke clamp and the cuff/blade joint are shared
-    nodes, elastic_blades.py)."""
+    nodes, elastic_blades.py). Returns the connector groups."""
     blades = nodes.blades
     inner, outer = rotor.dual_load_path.inner_bearing, rotor.dual_load_path.outer_bearing
     # side a is the yoke node, whose triad is the yoke's section axes: connector axes = identity in it
-    model.add(fe.Connectors(model, [[b.inner_yoke, b.cuff[0]] for b in blades], _bearing_stiffness(inner)))
-    model.add(fe.Connectors(model, [[b.yoke[-1], b.cuff[-1]] for b in blades], _bearing_stiffness(outer)))
+    return (model.add(fe.Connectors(model, [[b.inner_yoke, b.cuff[0]] for b in blades], _bearing_stiffness(inner))),
+            model.add(fe.Connectors(model, [[b.yoke[-1], b.cuff[-1]] for b in blades], _bearing_stiffness(outer))))

@@ -543,6 +543,10 @@ def analyze_stability(trim_rotor: FeRotor, free_rotor: FeRotor, subcase: SubCase
     for rotor in (trim_rotor, free_rotor):
         set_flight(rotor, subcase, speed_kt, trim.inflow_in_per_s, aero)
         rotor.set_collective(trim.collective_rad)
+    if subcase.model.rotor.spring_rest == "trim":
+        # A-SPRINGS "trim": the trim is the one with springs unstrained at zero collective and deflection (the held
+        # model's); the linearized model's links and bearings rest in it, so their preloads stiffen nothing
+        free_rotor.springs_at_rest(trim.states[0])
     damping_z, _ = rotor_damping(trim_rotor, trim.states[0], zeta)
     unsteady = free_rotor.aero.line.unsteady and aero
     free_rotor.aero.release_states()          # constraint loads of the trim state with its steady states

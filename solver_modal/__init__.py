@@ -8,6 +8,7 @@ floquet, couplings.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from typing import NamedTuple
@@ -31,7 +32,7 @@ from .eigen import eigen, named_projection, structural_roots
 from .elastic_blade import trim_on_modes
 from .floquet import floquet_exponents, match_floquet
 from .geometry import SOLVER, SystemModel, build_model
-from .linearization import blade_linearization, blade_moments, mixed_matrices
+from .linearization import blade_linearization, blade_moments, mixed_matrices, springs_at_trim
 from .mbc import fixed_frame, fixed_frame_states
 from .trim import Trim, solve_trim
 from .unsteady import mixed_state_terms, unsteady_blade
@@ -58,9 +59,13 @@ def analyze_point(model: SystemModel, trim: Trim, names, stability_azimuths: int
                   aero_states: int = 0) -> PointResult:
     """Eigen rows of one trimmed operating point (constant-coefficient, optionally with Floquet exponents); with
     aero_states > 0 the unsteady aerodynamics' finite states join the equations."""
-    lin = blade_linearization(model, trim)
-    moments = blade_moments(model, lin)
-    c_rot = rotor_damping_rotating(model, lin, moments)
+    trimmed = blade_linearization(model, trim)
+    trimmed_moments = blade_moments(model, trimmed)
+    # the rotor's structural damping and the pitch-lag coupling are those of the trimmed rotor whatever the
+    # springs' rest state (docs/design.md "Springs")
+    c_rot = rotor_damping_rotating(model, trimmed, trimmed_moments)
+    lin = springs_at_trim(model, trimmed, trim)
+    moments = dataclasses.replace(trimmed_moments, springs=lin.springs)
     psi0 = 2 * math.pi * np.arange(stability_azimuths) / stability_azimuths
     M, C, K = mixed_matrices(model, lin, c_rot, psi0, moments)
     states = unsteady = None
@@ -88,7 +93,7 @@ def analyze_point(model: SystemModel, trim: Trim, names, stability_azimuths: int
         for row, j in zip(rows, order):
             row["floquet_real_per_s"] = lam_fl[j].real
             row["floquet_imag_rad_per_s"] = abs(lam_fl[j].imag)
-    return PointResult(rows, aero_roots, pitch_lag_coupling(model, lin))
+    return PointResult(rows, aero_roots, pitch_lag_coupling(model, trimmed))
 
 
 def _trim_row(speed_kt: float, trim: Trim | None, elastic: bool, tables: bool, unsteady: bool,

@@ -261,6 +261,9 @@ class Bearing:
     b: int
     k_translation: np.ndarray   # (3,) in side a's section axes (0 where the axial support ties the two)
     k_rotation: np.ndarray      # (3,) on the relative rotation vector log(T_a^T T_b)
+    # the relative displacement and rotation vector at which the springs rest (zero: undeformed; A-SPRINGS)
+    rest_translation: np.ndarray = dataclasses.field(default_factory=lambda: np.zeros(3))
+    rest_rotation: np.ndarray = dataclasses.field(default_factory=lambda: np.zeros(3))
 
 
 @dataclass(frozen=True)
@@ -339,6 +342,25 @@ class BeamBlade:
             energy = energy + _link_energy(self.horn, axis[..., h, :], triad[..., h, :, :], tilt, collective)
         return energy
 
+    def springs_at_rest(self, y: np.ndarray, collective: float) -> BeamBlade:
+        """The same blade with the bearings' rest displacements and rotations and the link's rest length those
+        of the state y (gimbal untilted): no spring is loaded there (rotor.spring_rest = "trim", A-SPRINGS)."""
+        view = self._joint_view
+        local = view.local(np.asarray(y, float))
+        axis, triad = axis_points(view, local), section_triads(view, local)
+        at = {s: i for i, s in enumerate(self.joint_stations)}
+        bearings = []
+        for b in self.bearings:
+            i, j = at[b.a], at[b.b]
+            delta, psi = _bearing_motion(axis[i], triad[i], axis[j], triad[j])
+            bearings.append(dataclasses.replace(b, rest_translation=delta, rest_rotation=psi))
+        horn = self.horn
+        if horn is not None:
+            h = at[horn.station]
+            point = axis[h] + triad[h] @ horn.link.on_body(horn.arm, collective)
+            horn = dataclasses.replace(horn, link=horn.link.at_rest(point, np.zeros(2), collective))
+        return dataclasses.replace(self, bearings=tuple(bearings), horn=horn)
+
     def bearing_energy(self, bearing: Bearing, local_a: np.ndarray, local_b: np.ndarray) -> np.ndarray:
         """One bearing's energy from its two stations' local variables (..., 6) each."""
         view = self.stations.subset([bearing.a, bearing.b])
@@ -360,11 +382,16 @@ class BeamBlade:
         return section_triads(sub, sub.local(y))[..., 0, :, :]
 
 
+def _bearing_motion(pa, ta, pb, tb) -> tuple[np.ndarray, np.ndarray]:
+    """The relative displacement in side a's section axes and the relative rotation vector log(T_a^T T_b)."""
+    return np.einsum("...ji,...j->...i", ta, pb - pa), rotation_angle_vector(np.swapaxes(ta, -1, -2) @ tb)
+
+
 def _bearing_energy(bearing: Bearing, pa, ta, pb, tb) -> np.ndarray:
-    """Translational springs on the relative displacement in side a's section axes, rotational springs on the
-    relative rotation vector log(T_a^T T_b)."""
-    delta = np.einsum("...ji,...j->...i", ta, pb - pa)
-    psi = rotation_angle_vector(np.swapaxes(ta, -1, -2) @ tb)
+    """Translational springs on the relative displacement from its rest value, rotational springs on the
+    relative rotation vector from its rest value."""
+    delta, psi = _bearing_motion(pa, ta, pb, tb)
+    delta, psi = delta - bearing.rest_translation, psi - bearing.rest_rotation
     return 0.5 * (np.sum(bearing.k_translation * delta**2, -1) + np.sum(bearing.k_rotation * psi**2, -1))
 
 

@@ -10,6 +10,7 @@ derivative they need from those functions (kinematics.py). Points are returned s
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from typing import Protocol
@@ -72,6 +73,7 @@ class PitchLink:
     stiffness_lb_per_in: float
     mount: Mount = Mount()
     horn_at_zero_collective: bool = False
+    rest_stretch_in: float = 0.0  # the link's rest length less length_in: 0 unstrained at zero collective (A-SPRINGS)
 
     def on_body(self, arm: np.ndarray, collective) -> np.ndarray:
         """A horn vector (3,) given at zero collective in the axes of the body that carries the horn, as that body
@@ -89,17 +91,25 @@ class PitchLink:
         d = horn - self.swash_pos
         return d[..., 2] - np.sqrt(self.length_in**2 - d[..., 1]**2 - d[..., 0]**2)
 
-    def energy(self, horn, tilt, collective):
-        """Link energy (in-lb) for horn points (..., 3) of the gimbal-fixed hub frame (mounted), gimbal tilt
-        (..., 2) in blade axes: the horn moves with the tilted hub, the swashplate end stays in the
-        shaft-rotating frame."""
+    def stretch(self, horn, tilt, collective):
+        """Link stretch (in) from its rest length for horn points (..., 3) of the gimbal-fixed hub frame
+        (mounted), gimbal tilt (..., 2) in blade axes: the horn moves with the tilted hub, the swashplate end
+        stays in the shaft-rotating frame."""
         tilt3 = np.concatenate([tilt, np.zeros_like(tilt[..., :1])], -1)
         horn = rotate_by_vector(tilt3, horn)
         zero = 0 * np.asarray(collective)
         swash = self.swash_pos + np.stack([zero, zero, self.swash_shift(collective)], -1)
         d = horn - swash
-        stretch = np.sqrt(np.sum(d * d, axis=-1)) - self.length_in
-        return 0.5 * self.stiffness_lb_per_in * stretch**2
+        return np.sqrt(np.sum(d * d, axis=-1)) - self.length_in - self.rest_stretch_in
+
+    def energy(self, horn, tilt, collective):
+        """Link energy (in-lb), arguments as for `stretch`."""
+        return 0.5 * self.stiffness_lb_per_in * self.stretch(horn, tilt, collective)**2
+
+    def at_rest(self, horn, tilt, collective) -> PitchLink:
+        """The same link with its rest length the length it has at this one state (A-SPRINGS "trim")."""
+        stretch = float(np.real(self.stretch(horn, tilt, collective)))
+        return dataclasses.replace(self, rest_stretch_in=self.rest_stretch_in + stretch)
 
 
 def horn_geometry(pl, delta3_rad: float, where: Mount = Mount()) -> tuple[np.ndarray, np.ndarray]:
@@ -142,6 +152,10 @@ class Blade(Protocol):
 
     def spring_energy(self, q: np.ndarray, tilt: np.ndarray, collective: np.ndarray) -> np.ndarray:
         """Elastic energy of the blade (in-lb) with the gimbal tilt (..., 2) in blade axes."""
+
+    def springs_at_rest(self, q: np.ndarray, collective: float) -> Blade:
+        """The same blade with its pitch link and bearings at rest at the state q (gimbal untilted) instead of
+        at zero collective and zero deflection (rotor.spring_rest = "trim", assumption A-SPRINGS)."""
 
     def named_rows(self, q: np.ndarray, collective: float) -> dict[str, np.ndarray]:
         """Linearized per-blade named quantities (cases.results.BLADE_QUANTITIES) at q: name -> (n,)."""

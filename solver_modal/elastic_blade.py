@@ -93,6 +93,9 @@ class ModalBlade:
     def spring_energy(self, q, tilt, collective):
         return self.beam.spring_energy(self.coordinates(q, collective), tilt, collective)
 
+    def springs_at_rest(self, q, collective) -> ModalBlade:
+        return replace(self, beam=self.beam.springs_at_rest(self.coordinates(q, collective), collective))
+
     def _rotation_rows(self, q, collective, station) -> np.ndarray:
         """Angular increment of a station's section about its own (deformed) span axis per unit q: the axial
         vector of dT T^T (blade-frame axes) along the triad's first column, (n,)."""

@@ -68,6 +68,7 @@ class RotorModel:
     speed_of_sound_in_per_s: float
     inflow: str
     collective_in_vacuum_rad: float    # operating.collective_deg: the commanded collective when nothing trims it
+    springs_rest_at_trim: bool = False  # rotor.spring_rest = "trim" (A-SPRINGS): see linearization.springs_at_trim
 
 
 @dataclass(frozen=True)
@@ -191,7 +192,7 @@ def build_model(case: SubCase, *, lock_feathering: bool = False, lock_pylon: boo
         if aero and m.aero.loads == "lifting_line" else 0.0,
         section=section_model(case, panel_centres(case)), inflow=m.aero.inflow,
         speed_of_sound_in_per_s=m.operating.speed_of_sound_ft_per_s * 12.0,
-        collective_in_vacuum_rad=math.radians(m.operating.collective_deg))
+        collective_in_vacuum_rad=math.radians(m.operating.collective_deg), springs_rest_at_trim=r.spring_rest == "trim")
     speeds_kt = tuple(float(v) for v in m.operating.speeds_kt)
     return SystemModel(rotor=rotor, airframe=build_airframe(case, lock_pylon),
                        speeds_in_per_s=tuple(knots_to_in_per_s(v) for v in speeds_kt), speeds_kt=speeds_kt, beam=beam)

@@ -10,6 +10,7 @@ rho = P_o + (0, v, w) + R(eta) Rx(theta_f) (rho0 - P_o).
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import math
 from dataclasses import dataclass
@@ -93,6 +94,7 @@ class RigidBlade:
     twist_075_rad: float
     lock_feathering: bool = False
     mount: Mount = Mount()
+    spring_rest_q: np.ndarray | None = None  # where the bearings rest (None: zero collective and deflection)
 
     @property
     def n_dof(self) -> int:
@@ -137,18 +139,37 @@ class RigidBlade:
         """Pitch link, pitch bearing and dual-load-path bearing energy (in-lb) of one blade."""
         if self.n_dof == 0:
             return np.zeros(q.shape[:-1], dtype=q.dtype)
-        R, t = self.pose(q, collective)
-        horn = np.einsum("...ij,...j->...i", R, self.link.on_body(self.link.horn_pos, collective))
-        energy = self.link.energy(self.mount.positions(t + horn), tilt, collective)
+        energy = self.link.energy(self._horn(q, collective), tilt, collective)
+        rest = np.zeros(self.n_dof) if self.spring_rest_q is None else self.spring_rest_q
+        dq = q - rest
         if self.load_path == "single":
-            return energy + 0.5 * self.feather_spring * q[..., 0] ** 2
-        pi0 = np.array([self.inner_station, 0.0, 0.0])
-        di = t + np.einsum("...ij,j->...i", R, pi0) - pi0
+            return energy + 0.5 * self.feather_spring * dq[..., 0] ** 2
+        di = self._inner_offset(q, collective)
+        if self.spring_rest_q is not None:
+            di = di - self._inner_offset(rest, collective)
         energy = energy + 0.5 * np.sum(self.inner_k * di * di, axis=-1)
-        energy = energy + 0.5 * (self.outer_k[1] * q[..., 1] ** 2 + self.outer_k[2] * q[..., 2] ** 2)
+        energy = energy + 0.5 * (self.outer_k[1] * dq[..., 1] ** 2 + self.outer_k[2] * dq[..., 2] ** 2)
         # bearing rotations: feathering about the yoke axis, then bending rotations (parametrization of `pose`)
-        return energy + 0.5 * (self.rot_k[0] * q[..., 0] ** 2 + self.rot_k[1] * q[..., 3] ** 2
-                               + self.rot_k[2] * q[..., 4] ** 2)
+        return energy + 0.5 * (self.rot_k[0] * dq[..., 0] ** 2 + self.rot_k[1] * dq[..., 3] ** 2
+                               + self.rot_k[2] * dq[..., 4] ** 2)
+
+    def _horn(self, q, collective):
+        """The horn point in the hub frame (mounted), gimbal untilted."""
+        R, t = self.pose(q, collective)
+        return self.mount.positions(t + np.einsum("...ij,...j->...i", R, self.link.on_body(self.link.horn_pos,
+                                                                                          collective)))
+
+    def _inner_offset(self, q, collective):
+        """Displacement of the cuff's inner-bearing point from the yoke's (dual load path)."""
+        R, t = self.pose(q, collective)
+        pi0 = np.array([self.inner_station, 0.0, 0.0])
+        return t + np.einsum("...ij,j->...i", R, pi0) - pi0
+
+    def springs_at_rest(self, q: np.ndarray, collective: float) -> RigidBlade:
+        if self.n_dof == 0:
+            return self
+        link = self.link.at_rest(self._horn(q, collective), np.zeros(2), collective)
+        return dataclasses.replace(self, link=link, spring_rest_q=np.array(q, float))
 
     def named_rows(self, q: np.ndarray, collective: float) -> dict[str, np.ndarray]:
         """Tip flap (+z), tip lag (-y) and feathering (the body's angular increment about x), all in the hub

@@ -3,7 +3,7 @@
 The attachment points p = x + R offset move with their nodes' rotations; the
 spring force k (l - l_0) acts along the line between them, l = |p_b - p_a|,
 l_0 the reference length unless given (unstrained in the reference
-configuration).
+configuration), or set to the length at a state (`rest_at`).
 """
 
 import numpy as np
@@ -44,6 +44,12 @@ class AxialSprings:
         point_b = positions[:, 1] + _apply(rotations[:, 1], self.offset_b[element_index])
         gap = point_b - point_a
         return np.sqrt(np.sum(gap * gap, axis=-1))
+
+    def rest_at(self, positions, rotations) -> None:
+        """Make every spring's free length its length at these node positions (n_nodes, 3) and rotations
+        (n_nodes, 3, 3): unstrained there."""
+        ids = self.node_ids
+        self.free_length = self.length(positions[ids], rotations[ids], np.arange(ids.shape[0]))
 
     def _stretch(self, positions, rotations, element_index, time_s=0.0):
         return (self.length(positions, rotations, element_index) - self.free_length[element_index])[:, None]

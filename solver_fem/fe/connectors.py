@@ -6,9 +6,11 @@ so that E_b = E_a in the reference configuration. Its six relative motions,
 all zero in the reference configuration, are
 
     d   = E_a^T (p_b - p_a) - d_0        (relative translation of the attachment points)
-    psi = log(E_a^T E_b)                 (relative rotation vector)
+    psi = log(E_a^T E_b) - psi_0         (relative rotation vector)
 
 measured in the side-a connector axes; attachment points p = x + R offset.
+d_0 and psi_0 (the rest state) are zero in the reference configuration; `rest_at` moves the elastic
+components' rest to their values at a state (the rigid ones stay constraints s_j = 0).
 Each component is free, elastic (stiffness, optional viscous damping on its
 rate) or rigid. A rigid component (stiffness = numpy.inf) is a constraint
 equation s_j = 0 with a Lagrange multiplier, never a large number; its
@@ -87,6 +89,7 @@ class Connectors:
         self.axes_b = np.swapaxes(rotations[:, 1], -1, -2) @ rotations[:, 0] @ self.axes_a
         # Measure the reference gap with a zero gap subtracted, then keep it.
         self.reference_gap = np.zeros((n, 3))
+        self.rest_rotation = np.zeros((n, 3))
         positions = model.reference_positions[self.node_ids]
         self.reference_gap = self._relative_motion(positions, rotations, np.arange(n))[:, :3]
 
@@ -110,8 +113,18 @@ class Connectors:
         relative = np.swapaxes(triad_a, -1, -2) @ triad_b
         if self.drive_rate_rad_per_s:
             relative = rotation_about_axis([1.0, 0.0, 0.0], -self.drive_rate_rad_per_s * time_s) @ relative
-        turn = log_map(relative)
+        turn = log_map(relative) - self.rest_rotation[element_index]
         return np.concatenate([gap, turn], axis=-1)
+
+    def rest_at(self, positions, rotations, time_s=0.0) -> None:
+        """Move the rest state of every elastic component to its value at these node positions (n_nodes, 3) and
+        rotations (n_nodes, 3, 3), so the connectors are unloaded there; rigid and free components keep theirs."""
+        ids = self.node_ids
+        motion = self._relative_motion(positions[ids], rotations[ids], np.arange(ids.shape[0]), time_s)
+        elastic = self.stiffness > 0.0
+        self.reference_gap = self.reference_gap + np.where(elastic[:, :3], motion[:, :3], 0.0)
+        self.rest_rotation = self.rest_rotation + np.where(elastic[:, 3:], motion[:, 3:], 0.0)
+        self._last = None
 
     def _relative_motion_jacobian(self, positions, rotations, element_index, time_s=0.0):
         """d(d, psi)/dq (see _relative_motion_and_jacobian)."""
@@ -146,7 +159,7 @@ class Connectors:
         out[:, 3:, 3:6] = -turn
         out[:, 3:, 9:12] = turn
         gap_a = np.einsum("bij,bj->bi", triad_a_t, gap) - self.reference_gap[element_index]
-        return np.concatenate([gap_a, psi], axis=-1), out
+        return np.concatenate([gap_a, psi - self.rest_rotation[element_index]], axis=-1), out
 
     def _motion_and_jacobian(self, positions, rotations, element_index, time_s=0.0):
         """_relative_motion_and_jacobian, remembered for the last real configuration: one evaluation of a

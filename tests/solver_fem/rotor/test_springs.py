@@ -1,0 +1,142 @@
+"""The springs' rest state (rotor.spring_rest, assumption A-SPRINGS) in solver_fem: with "trim" the linearized
+model's pitch links and bearings rest in the trimmed state (fe.AxialSprings free lengths, fe.Connectors rest
+displacements and rotations). Where no spring is loaded at the trim the two readings are one model; where the link
+is loaded, the stiffness left out is the closed form of its preload's geometric stiffness."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+from rotor_testing import variant
+
+import solver_fem
+import solver_fem.fe as fe
+from solver_fem.fe_rotor import build_fe_rotor, stability_state
+from solver_fem.stability import reduced_matrices
+from solver_fem.trim import vacuum_equilibrium
+
+FIG3 = "fig03_single_load_path[delta3_deg=-15]"
+FIG4 = "fig04_dual_load_path[delta3_deg=-15]"
+FIG7 = "fig07_elastic_rotor"
+RUN_TO_RUN = 1e-6
+"""Two runs of one solver_fem model differ now and then by up to 1.8e-7 of a root (test_readings.py,
+assert_same_roots): where nothing is loaded at the trim the rest states it moves are round-off, so the readings
+agree to that noise; a preload of 1 lb would move the feathering roots by ~1e-2 relative."""
+UNLOADED_STIFFNESS = 1e-6
+"""Entries in lb/in, lb and in-lb/rad: measured 2e-8 (the rest states move by ~1e-10 in and rad, the equilibrium's
+round-off); a 1 lb preload would leave out ~0.1 (P / L on the 12 in link)."""
+CLOSED_FORM = 1e-6
+"""The reduced stiffness is assembled from closed-form and complex-step tangents (~1e-10 relative) with the
+constraint loads by least squares on the equilibrium: measured 3e-15 relative of the 17.3 and 60.0 in-lb/rad
+left out at 20 and 40 deg; 1e-6 leaves room for other tangents' round-off; a term of the closed form missed shows at
+1e-2 or more."""
+
+
+def with_rest(sc, rest: str):
+    return dataclasses.replace(sc, model=dataclasses.replace(
+        sc.model, rotor=dataclasses.replace(sc.model.rotor, spring_rest=rest)))
+
+
+def vacuum(name: str, collective_deg: float, twisted: bool = True):
+    """A vacuum set-up on a fixed shaft at a collective (untwisted: no propeller moment on the sections)."""
+    sc = variant(name, speeds=[0.0], operating=dict(collective_deg=collective_deg),
+                 rotor=None if twisted else dict(twist_at_75_percent_deg=0.0, twist_rate_deg_per_radius=0.0))
+    m = sc.model
+    return dataclasses.replace(sc, model=dataclasses.replace(m, aero=dataclasses.replace(m.aero, loads="none"),
+                                                             airframe=dataclasses.replace(m.airframe, model="fixed")))
+
+
+@pytest.mark.parametrize("name", [FIG3, FIG4])
+def test_with_no_preload_at_the_trim_the_two_rest_states_give_one_result(name):
+    """Zero collective, untwisted (no propeller moment), no precone, shaft fixed: nothing is loaded there."""
+    sc = vacuum(name, 0.0, twisted=False)
+    base, trim = (solver_fem.analyze(with_rest(sc, rest)).eigen for rest in ("undeformed", "trim"))
+    roots = ["frequency_hz", "damping_ratio", "real_per_s", "imag_rad_per_s"]
+    pd.testing.assert_frame_equal(base[roots], trim[roots], check_exact=False, rtol=RUN_TO_RUN, atol=1e-9)
+
+
+@pytest.mark.parametrize("name", [FIG3, FIG4, FIG7])
+def test_with_no_preload_at_the_trim_the_two_rest_states_give_one_stiffness(name):
+    """The same set-ups, the reduced stiffness itself (the elastic rotor's roots come from shift-invert Arnoldi,
+    whose roots above ~100 Hz move by up to 1e-5 relative under round-off changes of the matrices, measured:
+    so its matrices are compared, not its roots)."""
+    sc = vacuum(name, 0.0, twisted=False)
+    rotor = build_fe_rotor(sc, airframe="held")
+    trim = vacuum_equilibrium(rotor, sc, 0.0)
+    assert trim.converged
+    state = trim.states[0]
+    base = stiffness(rotor, state)
+    rotor.springs_at_rest(state)
+    np.testing.assert_allclose(stiffness(rotor, state), base, rtol=0.0, atol=UNLOADED_STIFFNESS)
+
+
+def stiffness(rotor, state: fe.State) -> np.ndarray:
+    """The reduced stiffness at a state, constraint loads balancing it."""
+    carried, _ = stability_state(rotor, rotor, state)
+    return reduced_matrices(rotor, carried)[2]
+
+
+def feathering_stiffness(rotor, state: fe.State) -> float:
+    """Blade 0's feathering entry of the reduced stiffness at a state."""
+    first = rotor.n_airframe + 2
+    return float(stiffness(rotor, state)[first, first])
+
+
+def link_closed_form(rotor, state: fe.State) -> tuple[float, float]:
+    """(P, P l'') of blade 0's link, l = |p - s| the distance from the horn point p to the swashplate end s, in
+    the blade's feathering about its pitch axis a through the hub center c: l'' = (|p'|^2 - (n . p')^2) / l
+    + n . p'' with p' = a x (p - c), p'' = a x (a x (p - c)): the transverse projector and the horn's curvature."""
+    links = rotor.control.links
+    horn, swash = links.node_ids[0]
+    p = state.positions[horn] + state.rotations[horn] @ links.offset_a[0]
+    s = state.positions[swash] + state.rotations[swash] @ links.offset_b[0]
+    c = rotor.model.reference_positions[rotor.nodes.hub]
+    a = rotor.spans[0] / np.linalg.norm(rotor.spans[0])
+    d = p - s
+    length = float(np.linalg.norm(d))
+    n = d / length
+    dp = np.cross(a, p - c)
+    ddp = np.cross(a, dp)
+    force = links.stiffness[0] * (length - links.free_length[0])
+    return force, force * ((dp @ dp - (n @ dp) ** 2) / length + n @ ddp)
+
+
+@pytest.mark.parametrize("collective_deg", [20.0, 40.0])
+def test_the_link_preload_stiffness_left_out_is_its_closed_form(collective_deg):
+    sc = vacuum(FIG3, collective_deg)
+    rotor = build_fe_rotor(sc, airframe="held")
+    trim = vacuum_equilibrium(rotor, sc, 0.0)
+    assert trim.converged
+    state = trim.states[0]
+    force, expected = link_closed_form(rotor, state)
+    assert abs(force) > 5.0                          # the propeller moment loads the link (lb)
+    loaded = feathering_stiffness(rotor, state)
+    rotor.springs_at_rest(state)
+    assert link_closed_form(rotor, state)[0] == pytest.approx(0.0, abs=1e-9)      # unloaded there
+    assert loaded - feathering_stiffness(rotor, state) == pytest.approx(expected, rel=CLOSED_FORM)
+
+
+def test_the_connector_rest_rotation_unloads_its_elastic_components_only():
+    """fe.Connectors.rest_at: after it, the elastic components of a bearing read zero at that state, the rigid
+    ones keep measuring from the reference (they stay constraints)."""
+    model = fe.Model()
+    model.add_nodes(np.zeros((2, 3)))
+    bearing = model.add(fe.Connectors(model, [[0, 1]], [np.inf, 5.0, 7.0, 3.0, np.inf, 2.0]))
+    positions = np.array([[0.0, 0.0, 0.0], [0.1, 0.2, 0.3]])
+    rotations = np.stack([np.eye(3), fe.rotations.exp_map(np.array([0.3, 0.2, 0.1]))])
+    ids = bearing.node_ids
+
+    def motion():
+        return bearing._relative_motion(positions[ids], rotations[ids], np.arange(1))[0]
+
+    before = motion()
+    bearing.rest_at(positions, rotations)
+    after = motion()
+    elastic = np.array([False, True, True, True, False, True])
+    np.testing.assert_allclose(after[elastic], 0.0, atol=1e-15)
+    np.testing.assert_array_equal(after[~elastic], before[~elastic])
+    assert math.isfinite(after[0]) and abs(after[0]) > 0.05
