@@ -48,9 +48,9 @@ def test_every_record_has_an_alternative_or_says_why_not(records):
 def test_the_issue_alternatives_exist_and_those_not_yet_modelled_say_so(records):
     by_label = {a.label: a for a in alternatives(records)}
     for label in ("A-INFLOW:none", "A-MASS:counted_twice", "A-PANELS:cosine", "A-ROT:reversed", "A-EA:softer_1e7",
-                  "A-LINK:delta3_frozen", "A-OMEGA:inertial"):
+                  "A-LINK:delta3_frozen", "A-OMEGA:inertial", "A-SPRINGS:unstrained_at_trim"):
         assert by_label[label].available, label
-    for label in ("A-INERTIA:off_on_rigid_blades", "A-SPRINGS:unstrained_at_trim"):
+    for label in ("A-INERTIA:off_on_rigid_blades",):
         assert not by_label[label].available and by_label[label].needs, label
 
 

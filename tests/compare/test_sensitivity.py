@@ -16,8 +16,9 @@ from compare.runner import SOLVER_MODULES
 
 SUBCASE = "fig03_single_load_path[delta3_deg=-15]"
 RAN = {("baseline", "baseline"), ("A-ROT", "reversed"), ("A-INFLOW", "none"), ("A-PANELS", "cosine"),
-       ("A-TWIST", "per_aero_span"), ("A-LINK", "delta3_frozen")}
+       ("A-TWIST", "per_aero_span"), ("A-LINK", "delta3_frozen"), ("A-SPRINGS", "unstrained_at_trim")}
 """The alternatives that apply to the rigid pylon (no modal airframe, rigid blades), with the baseline."""
+ALTERNATIVES = len(RAN) - 1
 
 
 def _main(*argv):
@@ -48,7 +49,9 @@ def test_a_row_for_every_applicable_alternative_and_a_skip_with_reason_for_the_r
     every = {(a.assumption, a.name) for a in alternatives(load_assumptions())}
     assert set(zip(skipped["assumption"], skipped["alternative"], strict=True)) == every - RAN
     assert skipped["reason"].str.len().gt(0).all()
-    assert skipped[skipped["assumption"] == "A-SPRINGS"]["reason"].iloc[0].startswith("not yet available")
+    unavailable = [(a.assumption, a.name) for a in alternatives(load_assumptions()) if not a.available]
+    reasons = skipped.set_index(["assumption", "alternative"])["reason"]
+    assert all(reasons[label].startswith("not yet available") for label in unavailable)
 
 
 def _change(table, assumption):
@@ -88,14 +91,14 @@ def test_reproduce_shows_the_ranges_already_cached(table, tmp_path, cache_dir, m
     ranges = pd.read_csv(out / "assumption_ranges.csv", keep_default_na=False, na_values=[""]).set_index(
         "subcase_id")
     minus15 = ranges.loc[SUBCASE]
-    assert minus15["modal_alternatives"] == 5 and minus15["modal_no_speed"] == 0  # the five cached alternatives
+    assert minus15["modal_alternatives"] == ALTERNATIVES and minus15["modal_no_speed"] == 0  # all cached
     speeds = table[table["status"] != "skipped"]["flutter_speed_kt"]
     assert minus15["modal_range_low_kt"] == speeds.min() and minus15["modal_range_high_kt"] == speeds.max()
     assert minus15["modal_paper_inside"] == ("yes" if speeds.min() <= 120.0 <= speeds.max() else "no")
     minus45 = ranges.loc["fig03_single_load_path[delta3_deg=-45]"]
-    assert minus45["modal_alternatives"] == 0 and minus45["modal_no_speed"] == 5  # not cached: not run
+    assert minus45["modal_alternatives"] == 0 and minus45["modal_no_speed"] == ALTERNATIVES  # not cached: not run
     html = (out / "report.html").read_text()
-    assert "Assumption ranges" in html and "5 of 10 runs are cached" in html
+    assert "Assumption ranges" in html and f"{ALTERNATIVES} of {2 * ALTERNATIVES} runs are cached" in html
 
 
 def test_the_report_says_when_no_range_is_cached():
@@ -107,7 +110,7 @@ def test_the_report_says_when_no_range_is_cached():
 
 @pytest.mark.slow
 def test_reproduce_sensitivity_computes_every_range(tmp_path, cache_dir, monkeypatch):
-    # the opt-in run: every sub-case with a paper value gets its five alternatives (about 10 s more)
+    # the opt-in run: every sub-case with a paper value gets its alternatives (about 10 s more)
     _fig03_only(monkeypatch)
     out = tmp_path / "computed"
     assert _main("reproduce", "--sensitivity", "--solvers", "modal", "--out", out, "--workers", 1,
@@ -115,7 +118,7 @@ def test_reproduce_sensitivity_computes_every_range(tmp_path, cache_dir, monkeyp
     ranges = pd.read_csv(out / "assumption_ranges.csv").set_index("subcase_id")
     assert len(ranges) == 2  # the paper's -15 and -45 deg values
     for sub, row in ranges.iterrows():
-        assert row["modal_alternatives"] == 5, sub
+        assert row["modal_alternatives"] == ALTERNATIVES, sub
         assert row["modal_range_low_kt"] <= row["modal_flutter_speed_kt"] <= row["modal_range_high_kt"]
         inside = row["modal_range_low_kt"] <= row["paper_speed_kt"] <= row["modal_range_high_kt"]
         assert row["modal_paper_inside"] == ("yes" if inside else "no")
