@@ -107,7 +107,7 @@ def analyze(case: SubCase, progress: AirspeedProgress | None = None) -> Result:
             previous = trim
             try:
                 result = analyze_stability(held, free, case, trim, names, speed, aero=not vacuum)
-            except (ArithmeticError, np.linalg.LinAlgError) as exc:
+            except (ArithmeticError, ValueError, np.linalg.LinAlgError) as exc:
                 row["status"] = f"failed: stability ({exc})"
             else:
                 row["linearization_step_check"] = result.step_check

@@ -31,7 +31,7 @@ UNLOADED_STIFFNESS = 1e-6
 round-off); a 1 lb preload would leave out ~0.1 (P / L on the 12 in link)."""
 CLOSED_FORM = 1e-6
 """The reduced stiffness is assembled from closed-form and complex-step tangents (~1e-10 relative) with the
-constraint loads by least squares on the equilibrium: measured 3e-15 relative of the 17.3 and 60.0 in-lb/rad
+constraint loads of the trim by least squares on its equilibrium: measured 3e-15 relative of the 17.3 and 60.0 in-lb/rad
 left out at 20 and 40 deg; 1e-6 leaves room for other tangents' round-off; a term of the closed form missed shows at
 1e-2 or more."""
 
@@ -69,21 +69,28 @@ def test_with_no_preload_at_the_trim_the_two_rest_states_give_one_stiffness(name
     trim = vacuum_equilibrium(rotor, sc, 0.0)
     assert trim.converged
     state = trim.states[0]
-    base = stiffness(rotor, state)
+    loads = trim_loads(rotor, state)
+    base = stiffness(rotor, state, loads)
     rotor.springs_at_rest(state)
-    np.testing.assert_allclose(stiffness(rotor, state), base, rtol=0.0, atol=UNLOADED_STIFFNESS)
+    np.testing.assert_allclose(stiffness(rotor, state, loads), base, rtol=0.0, atol=UNLOADED_STIFFNESS)
 
 
-def stiffness(rotor, state: fe.State) -> np.ndarray:
-    """The reduced stiffness at a state, constraint loads balancing it."""
-    carried, _ = stability_state(rotor, rotor, state)
+def trim_loads(rotor, state: fe.State):
+    """The constraint loads (r, G) that balance the trim, found before the springs rest there (as
+    stability.analyze_stability finds them)."""
+    return stability_state(rotor, rotor, state)[1]
+
+
+def stiffness(rotor, state: fe.State, loads) -> np.ndarray:
+    """The reduced stiffness at a state with these constraint loads."""
+    carried, _ = stability_state(rotor, rotor, state, loads)
     return reduced_matrices(rotor, carried)[2]
 
 
-def feathering_stiffness(rotor, state: fe.State) -> float:
+def feathering_stiffness(rotor, state: fe.State, loads) -> float:
     """Blade 0's feathering entry of the reduced stiffness at a state."""
     first = rotor.n_airframe + 2
-    return float(stiffness(rotor, state)[first, first])
+    return float(stiffness(rotor, state, loads)[first, first])
 
 
 def link_closed_form(rotor, state: fe.State) -> tuple[float, float]:
@@ -114,10 +121,11 @@ def test_the_link_preload_stiffness_left_out_is_its_closed_form(collective_deg):
     state = trim.states[0]
     force, expected = link_closed_form(rotor, state)
     assert abs(force) > 5.0                          # the propeller moment loads the link (lb)
-    loaded = feathering_stiffness(rotor, state)
+    loads = trim_loads(rotor, state)
+    loaded = feathering_stiffness(rotor, state, loads)
     rotor.springs_at_rest(state)
     assert link_closed_form(rotor, state)[0] == pytest.approx(0.0, abs=1e-9)      # unloaded there
-    assert loaded - feathering_stiffness(rotor, state) == pytest.approx(expected, rel=CLOSED_FORM)
+    assert loaded - feathering_stiffness(rotor, state, loads) == pytest.approx(expected, rel=CLOSED_FORM)
 
 
 def test_the_connector_rest_rotation_unloads_its_elastic_components_only():
