@@ -53,11 +53,11 @@ SLOW = {"fig03[-45]-held_horn"}
 NOT_AN_EQUILIBRIUM = (
     "A-SPRINGS 'trim' linearizes about a state the relaxed springs no longer balance: the loads they carried there "
     "act unbalanced, and a linearization away from equilibrium depends on each solver's rotation coordinates "
-    "(the load times their second derivative). Fig. 4 at 100 kt: the inner bearing's 52.05 lb flap shear, "
-    "260.2 in-lb about the outer bearing, enters solver_fem's fixed-frame stiffness as antisymmetric gimbal "
-    "terms of +-132 in-lb/rad (nodal rotation increments) and solver_modal's not at all (its feathering inside "
-    "the bending rotation), "
-    "gimbal regressive +0.062 vs +0.000 Hz from the bearings alone. Fig. 6 at 160 kt: wing beam damping 0.06 vs "
+    "(the load times their second derivative). Fig. 4 at 100 kt: resting the inner bearing, whose 52.05 lb "
+    "flap shear makes 260.25 in-lb about the outer bearing, changes solver_fem's nodal stiffness by up to 260 "
+    "in-lb/rad, its antisymmetric part half the moment (130.13: rotation increments away from equilibrium), and "
+    "solver_modal's spring Hessian by 0.04 at most (its feathering inside the bending rotation); gimbal "
+    "regressive +0.062 vs 0.000 Hz from the bearings alone. Fig. 6 at 160 kt: wing beam damping 0.06 vs "
     "-0.50 % (baseline 0.31 % both), flutter speed 160.4 vs 155.4 kt; Fig. 7: 182.7 vs 174.9 kt. The single load "
     "path, whose relaxed springs act on the feathering about one axis, agrees (Fig. 3)")
 """Diagnosed, not fixed: the reading as decided (trim unchanged) is formulation-dependent wherever the springs

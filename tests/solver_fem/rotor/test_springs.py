@@ -148,3 +148,26 @@ def test_the_connector_rest_rotation_unloads_its_elastic_components_only():
     np.testing.assert_allclose(after[elastic], 0.0, atol=1e-15)
     np.testing.assert_array_equal(after[~elastic], before[~elastic])
     assert math.isfinite(after[0]) and abs(after[0]) > 0.05
+
+
+def test_a_loaded_connectors_rotation_stiffness_is_unsymmetric_by_half_its_moment():
+    """Why the springs-at-trim reading depends on the coordinates (docs/design.md "Springs"): fe's tangents take
+    rotation increments, in which a loaded element's stiffness has the antisymmetric part -1/2 skew(m) on each
+    node's rotations, m its moment there. At an equilibrium the nodes' moments sum to zero and so do these parts;
+    at the trim with the springs at rest they are the unbalanced moments'. Closed form: measured 7e-16 on moments of
+    1 to 3 in-lb (the closed-form connector tangents); 1e-9 leaves round-off room, a missed term shows at ~1."""
+    model = fe.Model()
+    model.add_nodes(np.array([[0.0, 0.0, 0.0], [2.0, 0.0, 0.0]]))
+    spring = model.add(fe.Connectors(model, [[0, 1]], [5.0, 7.0, 3.0, 2.0, 4.0, 6.0],
+                                     offset_a=[[1.0, 0.5, 0.0]], offset_b=[[-1.0, 0.0, 0.3]]))
+    state = model.initial_state(0.0)
+    state.positions[1] += [0.1, -0.2, 0.3]
+    state.rotations[1] = fe.rotations.exp_map(np.array([0.3, -0.2, 0.1]))
+    evaluation = fe.evaluate(model, state, groups=[spring])
+    stiffness, residual = evaluation.stiffness.toarray(), evaluation.residual
+    for node in (0, 1):
+        rotation = model.node_dofs(node)[3:]
+        moment = residual[rotation]
+        assert np.abs(moment).max() > 0.1                                 # loaded
+        block = stiffness[np.ix_(rotation, rotation)]
+        np.testing.assert_allclose(0.5 * (block - block.T), -0.5 * fe.rotations.skew(moment), atol=1e-9)
