@@ -32,7 +32,7 @@ from .eigen import eigen, named_projection, structural_roots
 from .elastic_blade import trim_on_modes
 from .floquet import floquet_exponents, match_floquet
 from .geometry import SOLVER, SystemModel, build_model
-from .linearization import blade_linearization, blade_moments, mixed_matrices, springs_at_trim
+from .linearization import blade_linearization, blade_moments, mixed_matrices
 from .mbc import fixed_frame, fixed_frame_states
 from .trim import Trim, solve_trim
 from .unsteady import mixed_state_terms, unsteady_blade
@@ -59,13 +59,9 @@ def analyze_point(model: SystemModel, trim: Trim, names, stability_azimuths: int
                   aero_states: int = 0) -> PointResult:
     """Eigen rows of one trimmed operating point (constant-coefficient, optionally with Floquet exponents); with
     aero_states > 0 the unsteady aerodynamics' finite states join the equations."""
-    trimmed = blade_linearization(model, trim)
-    trimmed_moments = blade_moments(model, trimmed)
-    # the rotor's structural damping and the pitch-lag coupling are those of the trimmed rotor whatever the
-    # springs' rest state (docs/design.md "Springs")
-    c_rot = rotor_damping_rotating(model, trimmed, trimmed_moments)
-    lin = springs_at_trim(model, trimmed, trim)
-    moments = dataclasses.replace(trimmed_moments, springs=lin.springs)
+    lin = blade_linearization(model, trim)
+    moments = blade_moments(model, lin)
+    c_rot = rotor_damping_rotating(model, lin, moments)
     psi0 = 2 * math.pi * np.arange(stability_azimuths) / stability_azimuths
     M, C, K = mixed_matrices(model, lin, c_rot, psi0, moments)
     states = unsteady = None
@@ -93,7 +89,7 @@ def analyze_point(model: SystemModel, trim: Trim, names, stability_azimuths: int
         for row, j in zip(rows, order):
             row["floquet_real_per_s"] = lam_fl[j].real
             row["floquet_imag_rad_per_s"] = abs(lam_fl[j].imag)
-    return PointResult(rows, aero_roots, pitch_lag_coupling(model, trimmed))
+    return PointResult(rows, aero_roots, pitch_lag_coupling(model, lin))
 
 
 def _trim_row(speed_kt: float, trim: Trim | None, elastic: bool, tables: bool, unsteady: bool,
@@ -159,6 +155,28 @@ def _elastic_trim(model: SystemModel, case: SubCase, speed: float, history, blad
     return trim_on_modes(model, case, speed, guess[:-2], start + float(guess[-2]), float(guess[-1]), blade, jacobian)
 
 
+def _trim_with_springs_at_rest(model: SystemModel, case: SubCase, speed: float, first: Trim, blade,
+                               bases: int) -> tuple[Trim, SystemModel, int]:
+    """rotor.spring_rest = "trim" (A-SPRINGS): the trim of the model whose pitch links and bearings rest in the
+    first trim's state (found with them unstrained at zero, on `blade`), warm-started from it. It is that model's
+    own equilibrium: the springs take up load again by deflecting from their new rests. Returns the trim, the
+    model it is linearized on and the mode bases used in all."""
+    q, collective = first.q_mean, first.collective_rad
+    rested = blade.springs_at_rest(q, collective)
+    if model.beam is None:
+        on_rest = model.with_blade(rested)
+        num = case.numerics.modal
+        trim = solve_trim(on_rest, speed, num.trim_max_harmonic, num.trim_azimuths, num.trim_tolerance,
+                          num.trim_max_iterations, initial=first.unknowns, jacobian=first.jacobian)
+        return trim, on_rest, bases
+    # the bearings and horn are the beam's joints in every coordinate basis: the mode bases follow the rested beam
+    beam = dataclasses.replace(model.beam, bearings=rested.beam.bearings, horn=rested.beam.horn)
+    on_rest = dataclasses.replace(model, beam=beam)
+    found = trim_on_modes(on_rest, case, speed, rested.nodal(q, collective), collective, first.inflow_in_per_s, rested,
+                          first.jacobian)
+    return found.trim, on_rest.with_blade(found.blade), bases + found.bases
+
+
 def check_supported(case: SubCase) -> None:
     """Raise cases.UnsupportedFeature, naming the features, if this solver refuses the case (what analyze
     checks before it computes anything; cheap: no model is built)."""
@@ -207,12 +225,22 @@ def analyze(case: SubCase, progress: AirspeedProgress | None = None, **options) 
         except (ArithmeticError, ValueError, np.linalg.LinAlgError) as exc:
             trim_rows.append(_trim_row(speed_kt, None, elastic, tables, unsteady, f"{type(exc).__name__}: {exc}"))
             continue
+        if trim.converged:          # the next airspeed continues from the baseline model's trim
+            history.append((speed, memory))
+            jacobian = trim.jacobian
+            last_speed = speed_kt
+            if model.rotor.springs_rest_at_trim:
+                try:
+                    trim, point_model, bases = _trim_with_springs_at_rest(model, case, speed, trim,
+                                                                          point_model.rotor.blade, bases)
+                except (ArithmeticError, ValueError, np.linalg.LinAlgError) as exc:
+                    trim = dataclasses.replace(trim, status=f"failed: {type(exc).__name__}: {exc}")
+                if not trim.converged:
+                    trim = dataclasses.replace(trim, status=f"{trim.status} (trim with the springs at rest in the "
+                                                            "baseline trim)")
         trim_rows.append(_trim_row(speed_kt, trim, elastic, tables, unsteady, bases=bases))
         if not trim.converged:
             continue
-        history.append((speed, memory))
-        jacobian = trim.jacobian
-        last_speed = speed_kt
         try:
             point = analyze_point(point_model, trim, names, num.stability_azimuths, num.floquet,
                                   num.aero_states if unsteady else 0)

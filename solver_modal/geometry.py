@@ -68,7 +68,7 @@ class RotorModel:
     speed_of_sound_in_per_s: float
     inflow: str
     collective_in_vacuum_rad: float    # operating.collective_deg: the commanded collective when nothing trims it
-    springs_rest_at_trim: bool = False  # rotor.spring_rest = "trim" (A-SPRINGS): see linearization.springs_at_trim
+    springs_rest_at_trim: bool = False  # rotor.spring_rest = "trim" (A-SPRINGS): retrim, springs at rest in the first
 
 
 @dataclass(frozen=True)

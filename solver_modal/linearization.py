@@ -23,7 +23,6 @@ azimuth only sandwiches between its hub columns.
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -96,18 +95,6 @@ def blade_linearization(model: SystemModel, trim: Trim) -> BladeLinearization:
                               force=F, a_w=a_w, a_c=a_c, a_n=a_n, s_aero=np.einsum("pi,pimn->mn", F, Hp),
                               moment=moment, m_w=m_w, m_c=m_c, m_n=m_n, chord_qq=split_points(b, hess, 2)[2],
                               springs=spring_hessian(b, q, np.zeros(2), coll), named=b.named_rows(q, coll))
-
-
-def springs_at_trim(model: SystemModel, lin: BladeLinearization, trim: Trim) -> BladeLinearization:
-    """The blade quantities the stability equations take: with rotor.spring_rest = "trim" (A-SPRINGS) the spring
-    Hessian of the blade whose link and bearings rest in the trimmed state (the trim itself is the one found with
-    springs unstrained at zero collective and deflection), so the preloads' geometric stiffness is left out and
-    their elastic stiffness about the trim kept; otherwise lin itself."""
-    if not model.rotor.springs_rest_at_trim:
-        return lin
-    q, coll = trim.q_mean, trim.collective_rad
-    relaxed = model.rotor.blade.springs_at_rest(q, coll)
-    return dataclasses.replace(lin, springs=spring_hessian(relaxed, q, np.zeros(2), coll))
 
 
 def _to_blade(v, c, s):

@@ -1,7 +1,8 @@
-"""The springs' rest state (rotor.spring_rest, assumption A-SPRINGS) in solver_modal: with "trim" the stability
-equations take the spring Hessian of the link and bearings at rest in the trimmed state. Where no spring is loaded
-at the trim the two readings are one model; where the link is loaded, the difference is the closed form of its
-preload's geometric stiffness."""
+"""The springs' rest state (rotor.spring_rest, assumption A-SPRINGS) in solver_modal: with "trim" the pitch links
+and bearings rest in the baseline trim, the model at rest is trimmed again (its own equilibrium) and linearized
+there. Where no spring is loaded at the trim the two readings are one model; where the springs are loaded, the first
+trim is out of balance by exactly their loads and the second is balanced; resting the link leaves out the closed
+form of its preload's geometric stiffness at the first trim."""
 
 from __future__ import annotations
 
@@ -14,7 +15,7 @@ from modal_testing import subcase, variant
 
 import solver_modal
 from solver_modal.geometry import build_model
-from solver_modal.trim import solve_trim, spring_gradient, spring_hessian
+from solver_modal.trim import TrimProblem, solve_trim, spring_gradient, spring_hessian
 
 FIG3 = "fig03_single_load_path[delta3_deg=-15]"
 FIG4 = "fig04_dual_load_path[delta3_deg=-15]"
@@ -23,6 +24,12 @@ ROUND_OFF = 1e-10
 """Relative agreement of the roots where nothing is loaded at the trim: the vacuum equilibrium is a Newton solve
 (residual ~1e-12), so the rest states it gives are round-off, not zero; a preload of 1 lb would move the
 feathering roots by ~1e-2 relative."""
+REBUILT_BASIS = 1e-9
+"""The elastic rotor's second trim builds its blade-mode basis again about the state (elastic_blade.trim_on_modes,
+mode_basis = "trim"), now with the link at rest: the rest it replaces is the round-off stretch of the link at zero
+collective, 2.7e-10 in (2.7e-7 lb on the 975 lb/in link; measured), which moves the truncated model's roots through
+the basis by 2.1e-10 relative (measured, 76 Hz); 1e-9 is five times that, inside the 3e-9 the 1e-2-per-lb estimate
+above gives for that preload."""
 CLOSED_FORM = 1e-6
 """The spring Hessians are central differences of complex-step gradients (~1e-9 relative of the link stiffness
 k c^2 = 6.6e3 in-lb/rad, i.e. ~1e-5 in-lb/rad against the 17.3 and 60.0 in-lb/rad left out at 20 and 40 deg;
@@ -46,14 +53,60 @@ def test_with_no_preload_at_the_trim_the_two_rest_states_are_one_model(name):
     base = solver_modal.analyze(with_rest(sc, "undeformed")).eigen
     trim = solver_modal.analyze(with_rest(sc, "trim")).eigen
     roots = ["frequency_hz", "real_per_s", "imag_rad_per_s"]
-    pd.testing.assert_frame_equal(base[roots], trim[roots], check_exact=False, rtol=ROUND_OFF, atol=ROUND_OFF)
+    tolerance = REBUILT_BASIS if name == FIG7 else ROUND_OFF
+    pd.testing.assert_frame_equal(base[roots], trim[roots], check_exact=False, rtol=tolerance, atol=ROUND_OFF)
 
 
-def test_the_trim_is_the_undeformed_readings():
+def first_and_second_trim(sc):
+    """The baseline trim (springs unstrained at zero) and the second trim, of the model whose springs rest in the
+    first, as analyze finds them; with both models."""
+    model = build_model(sc)
+    speed = model.speeds_in_per_s[0]
+    first = solver_modal._rigid_trim(model, sc, speed, [], None)
+    assert first.converged
+    second, at_rest, _ = solver_modal._trim_with_springs_at_rest(model, sc, speed, first, model.rotor.blade, 0)
+    return model, at_rest, first, second
+
+
+def trim_residual(model, sc, trim) -> np.ndarray:
+    """The scaled harmonic-balance residual of a model at a trim's unknowns."""
+    num = sc.numerics.modal
+    return TrimProblem(model, trim.speed_in_per_s, num.trim_max_harmonic, num.trim_azimuths).evaluate(
+        trim.unknowns[None])[0][0]
+
+
+def test_the_second_trim_balances_the_model_at_rest_and_the_first_trim_does_not():
+    """Fig. 3 at 150 kt: resting the springs in the first trim leaves the loads they carried there unbalanced,
+    exactly: the blade rows of the model at rest's residual at the first trim are the baseline's plus the
+    baseline's spring gradient over the residual's scale (the springs at rest have none there, and nothing else
+    changes). The second trim is that model's own zero-torque equilibrium, at another collective. Both sides are
+    the same complex-step gradient, so they agree to round-off (1e-12 of residuals of order 1e-3 here)."""
     sc = variant(subcase(FIG3), speeds_kt=[150.0])
-    base = solver_modal.analyze(with_rest(sc, "undeformed")).trim
-    trim = solver_modal.analyze(with_rest(sc, "trim")).trim
-    pd.testing.assert_frame_equal(base.select_dtypes("number"), trim.select_dtypes("number"), check_exact=True)
+    model, at_rest, first, second = first_and_second_trim(with_rest(sc, "trim"))
+    tolerance = sc.numerics.modal.trim_tolerance
+    baseline = trim_residual(model, sc, first)
+    assert np.abs(baseline).max() < tolerance
+    blade = model.rotor.blade
+    carried = spring_gradient(blade, first.q_mean, np.zeros(2), first.collective_rad)[2:]
+    scale = TrimProblem(model, first.speed_in_per_s, 0, 1).blade_scale
+    unbalanced = trim_residual(at_rest, sc, first)
+    expected = baseline.copy()
+    expected[:blade.n_dof] += carried / scale
+    np.testing.assert_allclose(unbalanced, expected, rtol=0.0, atol=1e-12)
+    assert np.abs(unbalanced).max() > 1e3 * tolerance          # the link's and pitch bearing's loads
+    assert second.converged and second.torque_in_lb == pytest.approx(0.0, abs=1e-6)
+    assert np.abs(trim_residual(at_rest, sc, second)).max() < tolerance
+    assert abs(second.collective_rad - first.collective_rad) > 1e-3          # rad: the springs deflect again
+
+
+def test_the_analysis_reports_the_second_trim():
+    """analyze with spring_rest = "trim" tables the second trim (its collective, converged), not the baseline's."""
+    sc = with_rest(variant(subcase(FIG3), speeds_kt=[150.0]), "trim")
+    _, _, first, second = first_and_second_trim(sc)
+    row = solver_modal.analyze(sc).trim.iloc[0]
+    assert row["status"] == "converged" and row["stability_status"] == "computed"
+    assert row["commanded_collective_deg"] == pytest.approx(math.degrees(second.collective_rad), abs=1e-9)
+    assert abs(row["commanded_collective_deg"] - math.degrees(first.collective_rad)) > 0.1
 
 
 def vacuum_trim(collective_deg: float):
