@@ -89,11 +89,14 @@ def analyze(case: SubCase, progress: AirspeedProgress | None = None) -> Result:
     it is done (cases.results.AirspeedProgress)."""
     from solver_fem.fe_rotor import build_fe_rotor
     from solver_fem.stability import analyze_stability, match_floquet
-    from solver_fem.trim import vacuum_equilibrium, zero_torque_trim
+    from solver_fem.trim import trim_with_springs_at_rest, vacuum_equilibrium, zero_torque_trim
 
     started = time.perf_counter()
     held = build_fe_rotor(case, airframe="held")   # raises UnsupportedFeature outside solver_fem's scope
     free = build_fe_rotor(case)
+    # rotor.spring_rest = "trim" (A-SPRINGS): a second pair whose links and bearings rest in each baseline trim
+    at_rest = (build_fe_rotor(case, airframe="held"), build_fe_rotor(case)) if case.model.rotor.spring_rest == "trim" \
+        else None
     names = coordinate_names(case)
     vacuum = case.model.aero.loads == "none"
     eigen_rows, trim_rows = [], []
@@ -102,12 +105,17 @@ def analyze(case: SubCase, progress: AirspeedProgress | None = None) -> Result:
     for speed in reporting_airspeeds(map(float, case.model.operating.speeds_kt), progress):
         trim = (vacuum_equilibrium(held, case, speed) if vacuum
                 else zero_torque_trim(held, case, speed, warm=previous))
-        row = _trim_row(held, case, speed, trim)
+        trim_rotor, free_rotor = held, free
         if trim.converged:
-            previous = trim
+            previous = trim                 # the next airspeed continues from the baseline model's trim
+            if at_rest is not None:
+                trim_rotor, free_rotor = at_rest
+                trim = trim_with_springs_at_rest(trim_rotor, free_rotor, case, trim)
+        row = _trim_row(trim_rotor, case, speed, trim)
+        if trim.converged:
             try:
-                result = analyze_stability(held, free, case, trim, names, speed, aero=not vacuum)
-            except (ArithmeticError, ValueError, np.linalg.LinAlgError) as exc:
+                result = analyze_stability(trim_rotor, free_rotor, case, trim, names, speed, aero=not vacuum)
+            except (ArithmeticError, np.linalg.LinAlgError) as exc:
                 row["status"] = f"failed: stability ({exc})"
             else:
                 row["linearization_step_check"] = result.step_check

@@ -73,10 +73,11 @@ class FeRotor(CoordinateOrder):
     collective_rad: float = 0.0
     bearings: tuple = ()                  # the blade bearings' fe.Connectors groups
 
-    def springs_at_rest(self, state: fe.State) -> None:
-        """Rest every pitch link and blade bearing at a state of this rotor's nodes, at the collective set
-        (rotor.spring_rest = "trim", assumption A-SPRINGS): no spring is loaded there. The gimbal spring, untilted
-        in axial flow, and the rigid components keep their rest."""
+    def springs_at_rest(self, state: fe.State, collective_rad: float) -> None:
+        """Rest every pitch link and blade bearing at a state of this rotor's nodes with the swashplate at a
+        collective (rotor.spring_rest = "trim", assumption A-SPRINGS): no spring is loaded there. The gimbal spring,
+        untilted in axial flow, and the rigid components keep their rest."""
+        self.set_collective(collective_rad)
         springs = list(self.bearings) + ([self.control.links] if self.control is not None else [])
         for group in springs:
             group.rest_at(state.positions, state.rotations)

@@ -461,7 +461,7 @@ class _Stations:
     reused at every station that differs from it only in time."""
 
     def __init__(self, trim_rotor: FeRotor, free_rotor: FeRotor, trim: TrimResult, stations: int, damping_z,
-                 unsteady: bool, check_step: float | None, trim_loads=None):
+                 unsteady: bool, check_step: float | None):
         steps = len(trim.states)
         if steps % stations:
             raise ValueError(f"{stations} azimuth stations do not fall on the {steps} trim steps")
@@ -470,15 +470,13 @@ class _Stations:
         self.step_check = float("nan")
         self.first = self.first_state = self.first_loads = self.first_basis = self.reference = None
         self.coupling = None
-        self.trim_loads = trim_loads
 
     def at(self, j: int):
         """(psi, (M, C, K) fixed frame, state terms or None) at station j."""
         rotor = self.rotor
         held_state = self.trim.states[j * self.stride]
         reuse = self.first is not None and _only_time_differs(rotor, held_state, self.trim.states[0])
-        reference = self.first_loads if reuse else _trim_loads_at(rotor, held_state, self.trim, self.trim_loads)
-        state, loads = stability_state(self.trim_rotor, rotor, held_state, reference)
+        state, loads = stability_state(self.trim_rotor, rotor, held_state, self.first_loads if reuse else None)
         if self.first is None:
             self.first_loads = loads
         if self.unsteady and not (reuse and self.coupling is not None):
@@ -505,18 +503,6 @@ class _Stations:
                                           psi, omega)
         terms = _state_terms(rotor, state, self.coupling, basis, basis_rate, psi) if self.unsteady else None
         return psi, matrices, terms
-
-
-def _trim_loads_at(rotor: FeRotor, held_state: fe.State, trim: TrimResult, trim_loads):
-    """The constraint loads (r, G) a state reuses with the springs at rest in the trim (trim_loads: those of the
-    trim's first state, found before, with the springs loaded), or None without (evaluate them). They are known
-    for the states that differ from the first only in time: the axial-flow trim, at rest in the hub frame."""
-    if trim_loads is None:
-        return None
-    if not _only_time_differs(rotor, held_state, trim.states[0]):
-        raise ValueError("rotor.spring_rest = 'trim' needs a trim at rest in the hub frame (axial flow): the "
-                         "springs' loads are known at the trim's first state only")
-    return trim_loads
 
 
 def sector_difference(station, image) -> float:
@@ -560,15 +546,8 @@ def analyze_stability(trim_rotor: FeRotor, free_rotor: FeRotor, subcase: SubCase
     damping_z, _ = rotor_damping(trim_rotor, trim.states[0], zeta)
     unsteady = free_rotor.aero.line.unsteady and aero
     free_rotor.aero.release_states()          # constraint loads of the trim state with its steady states
-    trim_loads = None
-    if subcase.model.rotor.spring_rest == "trim":
-        # A-SPRINGS "trim": the trim is the one with springs unstrained at zero collective and deflection (the held
-        # model's), and so are the constraint loads that balance it; the linearized model's links and bearings
-        # rest in it, so only their preloads' geometric stiffness drops out
-        trim_loads = stability_state(trim_rotor, free_rotor, trim.states[0])[1]
-        free_rotor.springs_at_rest(trim.states[0])
     linearizer = _Stations(trim_rotor, free_rotor, trim, numerics.stability_azimuths, damping_z, unsteady,
-                           numerics.linearization_step if check else None, trim_loads)
+                           numerics.linearization_step if check else None)
     averaged, difference = averaged_stations(linearizer.at, numerics.stability_azimuths, free_rotor.blade_count,
                                              by_symmetry)
     free_rotor.aero.release_states()
@@ -589,7 +568,7 @@ def analyze_stability(trim_rotor: FeRotor, free_rotor: FeRotor, subcase: SubCase
     result = Stability(values, shapes, m_, c_, k_, stations, worst, aero_roots=aero_roots,
                        station_azimuths=np.array([s[0] for s in averaged]), sector_difference=difference)
     if numerics.floquet if floquet is None else floquet:
-        result.floquet_exponents = floquet_exponents(trim_rotor, free_rotor, trim, damping_z, trim_loads)
+        result.floquet_exponents = floquet_exponents(trim_rotor, free_rotor, trim, damping_z)
     return result
 
 
@@ -608,8 +587,7 @@ def _state_terms(rotor: FeRotor, state: fe.State, coupling, basis, basis_rate, p
                                      rotor.dofs_per_blade, per_blade, psi, rotor.omega_rad_per_s)
 
 
-def floquet_exponents(trim_rotor: FeRotor, free_rotor: FeRotor, trim: TrimResult, damping_z,
-                      trim_loads=None) -> np.ndarray:
+def floquet_exponents(trim_rotor: FeRotor, free_rotor: FeRotor, trim: TrimResult, damping_z) -> np.ndarray:
     """Characteristic exponents ln(mu)/T (principal branch) of the periodic linearized system in z.
 
     Fourth-order Magnus steps over the trim steps, the system at the two Gauss points of each step; the
@@ -626,8 +604,7 @@ def floquet_exponents(trim_rotor: FeRotor, free_rotor: FeRotor, trim: TrimResult
         for g in gauss:
             held_state = _shifted(trim.states[i], g * h)
             reuse = first is not None and _only_time_differs(free_rotor, held_state, first_held)
-            reference = loads if reuse else _trim_loads_at(free_rotor, held_state, trim, trim_loads)
-            state, step_loads = stability_state(trim_rotor, free_rotor, held_state, reference)
+            state, step_loads = stability_state(trim_rotor, free_rotor, held_state, loads if reuse else None)
             tangents = first.moved_in_time(free_rotor, state) if reuse else None
             if tangents is None:
                 tangents = Tangents.assembled(free_rotor, state)

@@ -443,3 +443,20 @@ def vacuum_equilibrium(rotor: FeRotor, subcase: SubCase, speed_kt: float) -> Tri
     trim.torque_residual_in_lb, trim.thrust_lb = 0.0, 0.0
     trim.pitch_075_rad = rotor.pitch_075_rad(state)
     return trim
+
+
+def trim_with_springs_at_rest(held: FeRotor, free: FeRotor, subcase: SubCase, first: TrimResult) -> TrimResult:
+    """rotor.spring_rest = "trim" (A-SPRINGS): rest the pitch links and blade bearings of this held model and of its
+    free model in the first trim's state (found with them unstrained at zero; in axial flow at rest in the hub
+    frame, every step the first's), then trim the held model again, warm-started from the first: its own
+    equilibrium, where the springs take up load again by deflecting from their new rests."""
+    for rotor in (held, free):
+        rotor.springs_at_rest(first.states[0], first.collective_rad)
+    if subcase.model.aero.loads == "none":
+        trim = vacuum_equilibrium(held, subcase, first.speed_kt)
+    else:
+        trim = zero_torque_trim(held, subcase, first.speed_kt, warm=first)
+    if not trim.converged:
+        trim.status = f"{trim.status} (trim with the springs at rest in the baseline trim)"
+    return trim
+

@@ -1,7 +1,8 @@
-"""The springs' rest state (rotor.spring_rest, assumption A-SPRINGS) in solver_fem: with "trim" the linearized
-model's pitch links and bearings rest in the trimmed state (fe.AxialSprings free lengths, fe.Connectors rest
-displacements and rotations). Where no spring is loaded at the trim the two readings are one model; where the link
-is loaded, the stiffness left out is the closed form of its preload's geometric stiffness."""
+"""The springs' rest state (rotor.spring_rest, assumption A-SPRINGS) in solver_fem: with "trim" the pitch links and
+bearings rest in the baseline trim (fe.AxialSprings free lengths, fe.Connectors rest displacements and rotations),
+and the model at rest is trimmed again and linearized there. Where no spring is loaded at the trim the two readings
+are one model; where the springs are loaded, the first trim is out of balance by exactly their loads and the second
+is balanced; resting the link leaves out the closed form of its preload's geometric stiffness at the first trim."""
 
 from __future__ import annotations
 
@@ -17,7 +18,7 @@ import solver_fem
 import solver_fem.fe as fe
 from solver_fem.fe_rotor import build_fe_rotor, stability_state
 from solver_fem.stability import reduced_matrices
-from solver_fem.trim import vacuum_equilibrium
+from solver_fem.trim import trim_with_springs_at_rest, vacuum_equilibrium
 
 FIG3 = "fig03_single_load_path[delta3_deg=-15]"
 FIG4 = "fig04_dual_load_path[delta3_deg=-15]"
@@ -71,13 +72,13 @@ def test_with_no_preload_at_the_trim_the_two_rest_states_give_one_stiffness(name
     state = trim.states[0]
     loads = trim_loads(rotor, state)
     base = stiffness(rotor, state, loads)
-    rotor.springs_at_rest(state)
+    rotor.springs_at_rest(state, trim.collective_rad)
     np.testing.assert_allclose(stiffness(rotor, state, loads), base, rtol=0.0, atol=UNLOADED_STIFFNESS)
 
 
 def trim_loads(rotor, state: fe.State):
-    """The constraint loads (r, G) that balance the trim, found before the springs rest there (as
-    stability.analyze_stability finds them)."""
+    """The constraint loads (r, G) that balance the trim, found before the springs rest there and then held, so
+    that a stiffness difference is the springs' alone."""
     return stability_state(rotor, rotor, state)[1]
 
 
@@ -123,9 +124,44 @@ def test_the_link_preload_stiffness_left_out_is_its_closed_form(collective_deg):
     assert abs(force) > 5.0                          # the propeller moment loads the link (lb)
     loads = trim_loads(rotor, state)
     loaded = feathering_stiffness(rotor, state, loads)
-    rotor.springs_at_rest(state)
+    rotor.springs_at_rest(state, trim.collective_rad)
     assert link_closed_form(rotor, state)[0] == pytest.approx(0.0, abs=1e-9)      # unloaded there
     assert loaded - feathering_stiffness(rotor, state, loads) == pytest.approx(expected, rel=CLOSED_FORM)
+
+
+def spring_loads(rotor, state: fe.State) -> np.ndarray:
+    """The elastic forces of the pitch links and blade bearings alone at a state (constraint loads left out: the
+    rigid bearing components stay constraints whatever the rest)."""
+    elastic = state.copy()
+    elastic.multipliers[:] = 0.0
+    return fe.evaluate(rotor.model, elastic, tangents=False, groups=[*rotor.bearings, rotor.control.links]).residual
+
+
+def free_residual(rotor, state: fe.State) -> np.ndarray:
+    return fe.evaluate(rotor.model, state, tangents=False).residual[rotor.model.free_dofs]
+
+
+def test_the_second_equilibrium_balances_the_model_at_rest_and_the_first_does_not():
+    """Fig. 3 in vacuum at 20 deg: resting the springs in the first equilibrium leaves the loads they carried there
+    unbalanced, exactly: the residual there becomes the baseline's less the springs' elastic forces (the springs at
+    rest have none there, nothing else changes; measured 7e-15 on loads up to 40 lb, in-lb). The second
+    equilibrium, of the model at rest, balances it again (residuals measured 7e-12 at the first, 6e-12 at the
+    second; 1e-9 lb, in-lb is nothing against the 40 carried), with the link loaded again by its new deflection
+    (17.89 lb at the first, 9.75 lb at the second: the propeller moment stiffens the feathering too)."""
+    sc = with_rest(vacuum(FIG3, 20.0), "trim")
+    rotor = build_fe_rotor(sc, airframe="held")
+    first = vacuum_equilibrium(rotor, sc, 0.0)
+    assert first.converged
+    state = first.states[0]
+    baseline = free_residual(rotor, state)
+    assert np.abs(baseline).max() < 1e-9
+    carried = spring_loads(rotor, state)[rotor.model.free_dofs]
+    assert np.abs(carried).max() > 5.0                              # the link's load (lb) and its moments
+    second = trim_with_springs_at_rest(rotor, rotor, sc, first)
+    np.testing.assert_allclose(free_residual(rotor, state), baseline - carried, rtol=0.0, atol=1e-9)
+    assert second.converged
+    assert np.abs(free_residual(rotor, second.states[0])).max() < 1e-9
+    assert abs(link_closed_form(rotor, second.states[0])[0]) > 1.0     # lb: loaded again
 
 
 def test_the_connector_rest_rotation_unloads_its_elastic_components_only():
