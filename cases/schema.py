@@ -295,11 +295,11 @@ class Rotor:
             why='a fraction of critical: negative damping would feed energy in, and above 1 a mode no longer '
                 'oscillates')
     spring_rest: str = spec("undeformed", meaning="rest state of the pitch link and bearing springs: undeformed (each "
-                            "unstrained at zero collective and zero deflection, the trim and the stability equations "
-                            "alike) or trim (the trim is the undeformed reading's; the stability equations are "
-                            "linearized with every link length and bearing displacement and rotation at rest in that "
-                            "trimmed state, so no spring preload stiffens them; the gimbal spring, untilted in axial "
-                            "flow, is unchanged; docs/design.md 'Springs')",
+                            "unstrained at zero collective and zero deflection) or trim (per airspeed, every link "
+                            "length and bearing displacement and rotation at rest in the undeformed reading's trim, so "
+                            "no preload acts there; that model is trimmed again, its springs deflecting from the new "
+                            "rests, and linearized about its own trim; the gimbal spring, untilted in axial flow, is "
+                            "unchanged; docs/design.md 'Springs')",
                             source="assumption A-SPRINGS", choices=("undeformed", "trim"))
     pitch_link: PitchLink = spec(PitchLink, meaning="pitch link and horn geometry", source="Table 1; paper text")
     single_load_path: SingleLoadPath = spec(SingleLoadPath, meaning="single load-path hub arm and pitch bearing",
