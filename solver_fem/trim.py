@@ -459,4 +459,3 @@ def trim_with_springs_at_rest(held: FeRotor, free: FeRotor, subcase: SubCase, fi
     if not trim.converged:
         trim.status = f"{trim.status} (trim with the springs at rest in the baseline trim)"
     return trim
-

@@ -234,7 +234,10 @@ def analyze(case: SubCase, progress: AirspeedProgress | None = None, **options) 
                     trim, point_model, bases = _trim_with_springs_at_rest(model, case, speed, trim,
                                                                           point_model.rotor.blade, bases)
                 except (ArithmeticError, ValueError, np.linalg.LinAlgError) as exc:
-                    trim = dataclasses.replace(trim, status=f"failed: {type(exc).__name__}: {exc}")
+                    trim_rows.append(_trim_row(speed_kt, None, elastic, tables, unsteady,
+                                               f"trim with the springs at rest in the baseline trim: "
+                                               f"{type(exc).__name__}: {exc}"))
+                    continue
                 if not trim.converged:
                     trim = dataclasses.replace(trim, status=f"{trim.status} (trim with the springs at rest in the "
                                                             "baseline trim)")
