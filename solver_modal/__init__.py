@@ -8,6 +8,7 @@ floquet, couplings.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from typing import NamedTuple
@@ -154,6 +155,28 @@ def _elastic_trim(model: SystemModel, case: SubCase, speed: float, history, blad
     return trim_on_modes(model, case, speed, guess[:-2], start + float(guess[-2]), float(guess[-1]), blade, jacobian)
 
 
+def _trim_with_springs_at_rest(model: SystemModel, case: SubCase, speed: float, first: Trim, blade,
+                               bases: int) -> tuple[Trim, SystemModel, int]:
+    """rotor.spring_rest = "trim" (A-SPRINGS): the trim of the model whose pitch links and bearings rest in the
+    first trim's state (found with them unstrained at zero, on `blade`), warm-started from it. It is that model's
+    own equilibrium: the springs take up load again by deflecting from their new rests. Returns the trim, the
+    model it is linearized on and the mode bases used in all."""
+    q, collective = first.q_mean, first.collective_rad
+    rested = blade.springs_at_rest(q, collective)
+    if model.beam is None:
+        on_rest = model.with_blade(rested)
+        num = case.numerics.modal
+        trim = solve_trim(on_rest, speed, num.trim_max_harmonic, num.trim_azimuths, num.trim_tolerance,
+                          num.trim_max_iterations, initial=first.unknowns, jacobian=first.jacobian)
+        return trim, on_rest, bases
+    # the bearings and horn are the beam's joints in every coordinate basis: the mode bases follow the rested beam
+    beam = dataclasses.replace(model.beam, bearings=rested.beam.bearings, horn=rested.beam.horn)
+    on_rest = dataclasses.replace(model, beam=beam)
+    found = trim_on_modes(on_rest, case, speed, rested.nodal(q, collective), collective, first.inflow_in_per_s, rested,
+                          first.jacobian)
+    return found.trim, on_rest.with_blade(found.blade), bases + found.bases
+
+
 def check_supported(case: SubCase) -> None:
     """Raise cases.UnsupportedFeature, naming the features, if this solver refuses the case (what analyze
     checks before it computes anything; cheap: no model is built)."""
@@ -202,12 +225,25 @@ def analyze(case: SubCase, progress: AirspeedProgress | None = None, **options) 
         except (ArithmeticError, ValueError, np.linalg.LinAlgError) as exc:
             trim_rows.append(_trim_row(speed_kt, None, elastic, tables, unsteady, f"{type(exc).__name__}: {exc}"))
             continue
+        if trim.converged:          # the next airspeed continues from the baseline model's trim
+            history.append((speed, memory))
+            jacobian = trim.jacobian
+            last_speed = speed_kt
+            if model.rotor.springs_rest_at_trim:
+                try:
+                    trim, point_model, bases = _trim_with_springs_at_rest(model, case, speed, trim,
+                                                                          point_model.rotor.blade, bases)
+                except (ArithmeticError, ValueError, np.linalg.LinAlgError) as exc:
+                    trim_rows.append(_trim_row(speed_kt, None, elastic, tables, unsteady,
+                                               f"trim with the springs at rest in the baseline trim: "
+                                               f"{type(exc).__name__}: {exc}"))
+                    continue
+                if not trim.converged:
+                    trim = dataclasses.replace(trim, status=f"{trim.status} (trim with the springs at rest in the "
+                                                            "baseline trim)")
         trim_rows.append(_trim_row(speed_kt, trim, elastic, tables, unsteady, bases=bases))
         if not trim.converged:
             continue
-        history.append((speed, memory))
-        jacobian = trim.jacobian
-        last_speed = speed_kt
         try:
             point = analyze_point(point_model, trim, names, num.stability_azimuths, num.floquet,
                                   num.aero_states if unsteady else 0)

@@ -16,7 +16,8 @@ from compare.runner import SOLVER_MODULES
 
 SUBCASE = "fig03_single_load_path[delta3_deg=-15]"
 RAN = {("baseline", "baseline"), ("A-ROT", "reversed"), ("A-INFLOW", "none"), ("A-PANELS", "cosine"),
-       ("A-TWIST", "per_aero_span"), ("A-LINK", "delta3_frozen"), ("A-INERTIA", "off_on_rigid_blades")}
+       ("A-TWIST", "per_aero_span"), ("A-LINK", "delta3_frozen"), ("A-INERTIA", "off_on_rigid_blades"),
+       ("A-SPRINGS", "unstrained_at_trim")}
 """The alternatives that apply to the rigid pylon (no modal airframe, rigid blades), with the baseline."""
 ALTERNATIVES = len(RAN) - 1
 
@@ -49,7 +50,9 @@ def test_a_row_for_every_applicable_alternative_and_a_skip_with_reason_for_the_r
     every = {(a.assumption, a.name) for a in alternatives(load_assumptions())}
     assert set(zip(skipped["assumption"], skipped["alternative"], strict=True)) == every - RAN
     assert skipped["reason"].str.len().gt(0).all()
-    assert skipped[skipped["assumption"] == "A-SPRINGS"]["reason"].iloc[0].startswith("not yet available")
+    unavailable = [(a.assumption, a.name) for a in alternatives(load_assumptions()) if not a.available]
+    reasons = skipped.set_index(["assumption", "alternative"])["reason"]
+    assert all(reasons[label].startswith("not yet available") for label in unavailable)
 
 
 def _change(table, assumption):
