@@ -41,15 +41,6 @@ REFINED_MODAL_BASIS = dict(flap_modes=8, lag_modes=6, torsion_modes=5)
 comparison holds (Fig. 7, 200 kt: wing-beam damping -1.574, -1.683, -1.701 % with 6, 19 and 24 modes, FE -1.780;
 24 modes cost twice as much for little more). 19 modes cost 2.8x the paper's 6 (Fig. 13, 7.6 / 2.7 s)."""
 
-REFINED_MODAL_MESH_FACTOR = 2
-"""The refined run also doubles solver_modal's beam elements (the mesh its blade modes come from: the paper's 3/1/7
-become 6/2/14): with the blade's exact curvature the rotating lag frequency still differs from solver_fem's by
-1.1e-4 on the paper's mesh and by 2e-5 on a 4x finer one, which the basis alone cannot remove. Measured on the
-regressive lag (30-56 % critical, the root where a lag-frequency gap costs most damping ratio): Fig. 13 x0.6 at
-30 / 50 / 70 kt the refined basis alone comes to 0.88 / 0.71 / 0.60 of the distance to solver_fem's root, with the
-mesh halved 0.35 / 0.38 / 0.39; Fig. 17 at 890 RPM, 90 / 100 kt: 0.71 / 0.64 -> 0.38 / 0.37; at 1.6-1.75x the
-basis-only run's cost."""
-
 REFINED_MODAL_AERO = dict(aero_states=6)
 """With thin-airfoil aerodynamics the refined modal run also takes solver_modal's most accurate C(k) fit (6
 states, error 0.00025, against the default 4 states' 0.0017 and solver_fem's default 5 lags' 0.0006): the two
@@ -90,18 +81,13 @@ def refined_fem(subcase: SubCase, speeds_kt) -> SubCase:
 
 
 def refined_modal(subcase: SubCase) -> SubCase:
-    """The sub-case with solver_modal's refined discretization (REFINED_MODAL_BASIS, its beam mesh
-    REFINED_MODAL_MESH_FACTOR times finer, and REFINED_MODAL_AERO with unsteady aerodynamics); the model and
-    solver_fem's numerics are unchanged."""
-    numerics = subcase.numerics.modal
+    """The sub-case with solver_modal's refined discretization (REFINED_MODAL_BASIS, and REFINED_MODAL_AERO with
+    unsteady aerodynamics); the model and solver_fem's numerics are unchanged."""
     refined = dict(REFINED_MODAL_BASIS)
-    for part in ("yoke", "cuff", "blade"):
-        field = f"beam_elements_{part}"
-        refined[field] = REFINED_MODAL_MESH_FACTOR * getattr(numerics, field)
     if subcase.model.aero.unsteady_model == "thin_airfoil":
         refined.update(REFINED_MODAL_AERO)
-    return dataclasses.replace(subcase, numerics=dataclasses.replace(subcase.numerics,
-                                                                     modal=dataclasses.replace(numerics, **refined)))
+    modal = dataclasses.replace(subcase.numerics.modal, **refined)
+    return dataclasses.replace(subcase, numerics=dataclasses.replace(subcase.numerics, modal=modal))
 
 
 CellRoots = Mapping[tuple[str, str, float], complex]

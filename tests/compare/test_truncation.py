@@ -83,10 +83,6 @@ def test_the_refined_sub_case_changes_only_solver_modals_discretization():
     refined = refined_modal(unsteady)
     assert (refined.numerics.modal.flap_modes, refined.numerics.modal.lag_modes,
             refined.numerics.modal.torsion_modes, refined.numerics.modal.aero_states) == (8, 6, 5, 6)
-    own = unsteady.numerics.modal
-    assert (refined.numerics.modal.beam_elements_yoke, refined.numerics.modal.beam_elements_cuff,
-            refined.numerics.modal.beam_elements_blade) == (2 * own.beam_elements_yoke, 2 * own.beam_elements_cuff,
-                                                            2 * own.beam_elements_blade)
     assert refined.model == unsteady.model and refined.numerics.fem == unsteady.numerics.fem
     quasi_steady = refined_modal(resolve("fig07_elastic_rotor")[0])
     assert quasi_steady.numerics.modal.aero_states == resolve("fig07_elastic_rotor")[0].numerics.modal.aero_states
