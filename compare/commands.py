@@ -16,6 +16,7 @@ from pathlib import Path
 from cases.loader import SubCase
 from cases.results import write_table
 
+from . import truncation
 from .command_support import (
     DEFAULT_SOLVERS,
     UsageError,
@@ -86,6 +87,8 @@ def _refined_runs(args: argparse.Namespace, staging: Staging):
 
     def refine(solver: str, refined: list[SubCase]):
         what = {"modal": "the refined basis and C(k) of solver_modal", "fem": "the refined C(k) of solver_fem"}[solver]
+        if all(s.id.endswith(truncation.FINEST_SUFFIX) for s in refined):
+            what = "the finest basis and beam mesh of solver_modal, at the airspeeds of the rows left,"
         print(f"discretization check: {what} on {len(refined)} elastic sub-cases with differences outside tolerance")
         with executor_for(args) as executor:
             outcomes = run(plan(refined, [solver]), executor=executor, workers=args.workers, cache=cache_for(args))

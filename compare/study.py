@@ -161,8 +161,9 @@ def compare_run(tables: RunTables, tolerances: Tolerances = Tolerances(), solver
 def _explain_truncation(rows_of: dict[str, list[dict]], subcases: dict, analyses: dict[str, SubcaseAnalysis],
                         eigen: pd.DataFrame, refine: Refine, tolerances: Tolerances, baseline: str) -> None:
     """Mark the failing rows that refining the discretizations explains (compare.truncation) with EXPLAINED_BY:
-    'truncation' where solver_modal's refined run does, 'aero_realization' where, with unsteady aerodynamics,
-    that and solver_fem's refined C(k) at the row's airspeed together do."""
+    'truncation' where solver_modal's refined run does (or, for a root row the other tests leave, its finest run at
+    that airspeed), 'aero_realization' where, with unsteady aerodynamics, that and solver_fem's refined C(k) at the
+    row's airspeed together do."""
     failing = {sub_id: [r for r in rows if r["verdict"] == FAIL and truncation.applies(subcases[sub_id], r)]
                for sub_id, rows in rows_of.items()}
     failing = {sub_id: rows for sub_id, rows in failing.items() if rows}
@@ -188,16 +189,33 @@ def _explain_truncation(rows_of: dict[str, list[dict]], subcases: dict, analyses
                 row[EXPLAINED_BY] = "truncation"
             elif row["quantity"] != "flutter_speed" and truncation.realization_applies(subcases[sub_id]):
                 left.setdefault(sub_id, []).append(row)
+    if left:
+        speeds = {sub_id: sorted({r["speed_kt"] for r in rows}) for sub_id, rows in left.items()}
+        fem = refine(truncation.FEM, [truncation.refined_fem(subcases[sub_id], speeds[sub_id]) for sub_id in left])
+        for sub_id, rows in left.items():
+            fem_rows = _eigen_of(fem, sub_id, truncation.FEM) if not fem.empty else pd.DataFrame()
+            for row, answer in zip(rows, truncation.explained_by_realization(rows, roots[sub_id], modal_of[sub_id],
+                                                                           fem_rows)):
+                if answer:
+                    row[EXPLAINED_BY] = "aero_realization"
+    _explain_on_the_finest(failing, subcases, roots, refine)
+
+
+def _explain_on_the_finest(failing: dict[str, list[dict]], subcases: dict, roots: dict, refine: Refine) -> None:
+    """The last test (compare.truncation.finest_modal): the root rows the others leave, at their airspeeds."""
+    left = {sub_id: [r for r in rows if not r.get(EXPLAINED_BY) and r["quantity"] != "flutter_speed"]
+            for sub_id, rows in failing.items()}
+    left = {sub_id: rows for sub_id, rows in left.items() if rows}
     if not left:
         return
-    speeds = {sub_id: sorted({r["speed_kt"] for r in rows}) for sub_id, rows in left.items()}
-    fem = refine(truncation.FEM, [truncation.refined_fem(subcases[sub_id], speeds[sub_id]) for sub_id in left])
+    finest = {sub_id: truncation.finest_modal(subcases[sub_id], sorted({r["speed_kt"] for r in rows}))
+              for sub_id, rows in left.items()}
+    eigen = refine(truncation.MODAL, list(finest.values()))
     for sub_id, rows in left.items():
-        fem_rows = _eigen_of(fem, sub_id, truncation.FEM) if not fem.empty else pd.DataFrame()
-        for row, answer in zip(rows, truncation.explained_by_realization(rows, roots[sub_id], modal_of[sub_id],
-                                                                       fem_rows)):
+        modal = _eigen_of(eigen, finest[sub_id].id, truncation.MODAL) if not eigen.empty else pd.DataFrame()
+        for row, answer in zip(rows, truncation.explained(rows, roots[sub_id], modal, [])):
             if answer:
-                row[EXPLAINED_BY] = "aero_realization"
+                row[EXPLAINED_BY] = "truncation"
 
 
 def _eigen_of(eigen: pd.DataFrame, subcase_id: str, solver: str) -> pd.DataFrame:

@@ -9,7 +9,9 @@ as explained when, with REFINED_MODAL_BASIS (and, with unsteady aerodynamics, RE
 root nearest the FE root lies within TRUNCATION_SHRINK of the original distance (eigenvalues in the complex
 plane), or, for a flutter speed, the refined modal flutter speed of the same mode does. With unsteady
 aerodynamics a root row the first test leaves is tested again with solver_fem's C(k) refined too
-(``explained_by_realization``, REFINED_FEM_AERO).
+(``explained_by_realization``, REFINED_FEM_AERO). A root row both tests leave is tested once more, at its
+airspeed, on solver_modal's finest discretization (``finest_modal``: FINEST_MODAL_BASIS on a beam mesh
+FINEST_MODAL_MESH_FACTOR times finer), by the first test's rule.
 
 Measured on Fig. 7 with 8/6/5 modes: the heavily damped (94 %) gimbal regressive root, whose damped frequency
 differs 3.5 % (1.031 vs 1.069 Hz at 30 kt; at that damping a 0.4-point damping change moves the damped
@@ -40,6 +42,20 @@ REFINED_MODAL_BASIS = dict(flap_modes=8, lag_modes=6, torsion_modes=5)
 """A modal basis three times the paper's, enough to show the direction of convergence on every root the
 comparison holds (Fig. 7, 200 kt: wing-beam damping -1.574, -1.683, -1.701 % with 6, 19 and 24 modes, FE -1.780;
 24 modes cost twice as much for little more). 19 modes cost 2.8x the paper's 6 (Fig. 13, 7.6 / 2.7 s)."""
+
+FINEST_MODAL_BASIS = dict(flap_modes=12, lag_modes=10, torsion_modes=8)
+FINEST_MODAL_MESH_FACTOR = 2
+"""The last test's discretization: 30 modes on twice the sub-case's beam elements (the paper's 3/1/7 -> 6/2/14).
+With the blade's exact curvature solver_modal's rotating lag still differs 1.1e-4 from solver_fem's on the paper's
+mesh (2e-5 on a 4x finer one), and the regressive lag (30-60 % critical) turns that into damping ratio. Measured,
+as the fraction of the distance to solver_fem's root left: Fig. 13 x0.6 at 30 / 70 kt, refined basis 0.88 / 0.60,
+8/6/5 modes with the mesh doubled 0.35 / 0.39, these 0.29 / 0.27; Fig. 13 x0.8 at 200 kt 0.44, 0.60 (4x mesh
+0.62: the mesh is converged, the 8/6/5 basis is not), 0.33; Fig. 19 at 0.001267 slug/ft3, 280 / 300 kt 0.41 /
+0.47, 0.61 / 0.65, 0.35 / 0.42. Dearer than the refined run (about 5x per airspeed), so it runs only at the
+airspeeds of the rows the other tests leave."""
+FINEST_SUFFIX = "#finest"
+"""Ends the id of a finest-discretization sub-case: its eigen rows stay apart from the refined run's of the same
+sub-case (in the cache, the refined table and `whirlpair report`)."""
 
 REFINED_MODAL_AERO = dict(aero_states=6)
 """With thin-airfoil aerodynamics the refined modal run also takes solver_modal's most accurate C(k) fit (6
@@ -88,6 +104,21 @@ def refined_modal(subcase: SubCase) -> SubCase:
         refined.update(REFINED_MODAL_AERO)
     modal = dataclasses.replace(subcase.numerics.modal, **refined)
     return dataclasses.replace(subcase, numerics=dataclasses.replace(subcase.numerics, modal=modal))
+
+
+def finest_modal(subcase: SubCase, speeds_kt) -> SubCase:
+    """The sub-case at the given airspeeds on solver_modal's finest discretization (FINEST_MODAL_BASIS, the beam
+    mesh FINEST_MODAL_MESH_FACTOR times finer, REFINED_MODAL_AERO with unsteady aerodynamics), its id ending in
+    FINEST_SUFFIX; the model is otherwise unchanged."""
+    refined = refined_modal(subcase)
+    numerics = subcase.numerics.modal
+    finer = {f"beam_elements_{part}": FINEST_MODAL_MESH_FACTOR * getattr(numerics, f"beam_elements_{part}")
+             for part in ("yoke", "cuff", "blade")}
+    modal = dataclasses.replace(refined.numerics.modal, **FINEST_MODAL_BASIS, **finer)
+    operating = dataclasses.replace(subcase.model.operating, speeds_kt=tuple(speeds_kt))
+    return dataclasses.replace(refined, id=subcase.id + FINEST_SUFFIX,
+                               numerics=dataclasses.replace(refined.numerics, modal=modal),
+                               model=dataclasses.replace(subcase.model, operating=operating))
 
 
 CellRoots = Mapping[tuple[str, str, float], complex]

@@ -1,13 +1,14 @@
 """compare.truncation: a failing modal/FE difference counts as truncation-explained only when the refined modal
 run comes at least 40 % closer to the FE root (or flutter speed)."""
 
+import dataclasses
 import math
 
 import pandas as pd
 import pytest
 
 from cases import resolve
-from compare.truncation import TRUNCATION_SHRINK, applies, explained, refined_modal
+from compare.truncation import FINEST_SUFFIX, TRUNCATION_SHRINK, applies, explained, finest_modal, refined_modal
 
 
 def root(frequency_hz, damping_percent):
@@ -86,6 +87,18 @@ def test_the_refined_sub_case_changes_only_solver_modals_discretization():
     assert refined.model == unsteady.model and refined.numerics.fem == unsteady.numerics.fem
     quasi_steady = refined_modal(resolve("fig07_elastic_rotor")[0])
     assert quasi_steady.numerics.modal.aero_states == resolve("fig07_elastic_rotor")[0].numerics.modal.aero_states
+
+
+def test_the_finest_sub_case_refines_solver_modal_further_at_the_airspeeds_asked_under_its_own_id():
+    unsteady = resolve("fig09_unsteady_aero")[0]
+    finest = finest_modal(unsteady, [30.0, 190.0])
+    modal, own = finest.numerics.modal, unsteady.numerics.modal
+    assert (modal.flap_modes, modal.lag_modes, modal.torsion_modes, modal.aero_states) == (12, 10, 8, 6)
+    assert (modal.beam_elements_yoke, modal.beam_elements_cuff, modal.beam_elements_blade) == (
+        2 * own.beam_elements_yoke, 2 * own.beam_elements_cuff, 2 * own.beam_elements_blade)
+    assert finest.model.operating.speeds_kt == (30.0, 190.0) and finest.id == unsteady.id + FINEST_SUFFIX
+    assert dataclasses.replace(finest.model, operating=unsteady.model.operating) == unsteady.model
+    assert finest.numerics.fem == unsteady.numerics.fem
 
 
 def test_report_reads_the_refined_runs_its_directory_holds_and_names_the_missing_ones(tmp_path, capsys):
