@@ -1,7 +1,8 @@
 """solver_modal's beam model of one elastic blade (Table 4, dual load path): mesh, shape functions, sampled
 stations, strain energy, bearings and pitch link, as complex-analytic functions of the nodal coordinates.
 
-Formulation (second-order "moderate deflection" beam theory, not solver_fem's geometrically exact beams):
+Formulation (second-order "moderate deflection" kinematics with the exact curvature of its section triads,
+not solver_fem's geometrically exact beams):
 
 * Two beams in the blade frame (x span, y toward the leading edge, z upstream): the yoke from the hub
   centre to the outer bearing, clamped at the hub centre, and the cuff/blade from the inner bearing to the
@@ -21,10 +22,14 @@ Formulation (second-order "moderate deflection" beam theory, not solver_fem's ge
 * Sections: the triad is T = R(b) Rx(alpha + alpha_0), b = (0, -w', v') the bending rotation vector
   (exponential map) and alpha_0 the built-in twist (blade only; so it jumps by 38.75 deg at the outer
   bearing). Section mass points sit at offsets turned by T; aerodynamic chord and normal are T's y and z axes.
-* Strain energy: 1/2 int [EI_f k_eta^2 + EI_c k_zeta^2 + GJ alpha'^2] with the curvature (k_y, k_z) =
-  (-w'', v'') resolved in the principal axes turned by the section angle (yoke: phi, untwisted, fixed to
-  the hub; cuff/blade: theta + twist, which changes nothing for their isotropic sections). The nonlinear
-  curvature and torsion terms of higher order are left out.
+* Strain energy: 1/2 int [GJ k_x^2 + EI_f k_eta^2 + EI_c k_zeta^2] of the exact body curvature of the section
+  triads, K = axial(T^T T') less the reference state's built-in twist rate: K = Rx(a)^T Tan(b)^T b' + e_x alpha'
+  (`curvature`), in the principal axes turned by the section angle a (yoke: phi, untwisted, fixed to the hub;
+  cuff/blade: theta + twist, which changes nothing for their isotropic sections). To first order (k_y, k_z) =
+  (-w'', v'') and k_x = alpha'; the slopes add the kinematic torsion 1/2 (w' v'' - v' w'') and bending terms of
+  relative size slope^2. What stays second order is the triads' own kinematics: the foreshortening U above
+  (the exact inextensional one has terms of order slope^4), and the bending angle |b| taken as the slope
+  (the unit tangent's angle is arcsin of it), so the triads' x axis leaves the deformed axis at order slope^3.
 * Bearings (Table 2): the relative displacement of the cuff/blade station from the yoke station, in the
   yoke's section axes, on ky, kz (and kx at the inner bearing; the outer one is axially rigid, which the
   shared axial support enforces), and the relative rotation vector log(T_yoke^T T_cuff) on the three
@@ -56,7 +61,8 @@ MASS_GAUSS_POINTS = 4
 """Mass stations per element: exact for the mass matrix of cubic elements (degree 6); the twist turns the
 section inertias by under 5 deg across an element, which 4 points integrate to far below 1e-10."""
 STRAIN_GAUSS_POINTS = 3
-"""Strain-energy points per element: exact for curvatures linear in an element times a linear stiffness."""
+"""Strain-energy points per element: exact for the linear curvatures (linear in an element) times a linear
+stiffness; the slope^2 terms of the exact curvature are integrated to the order of the elements."""
 PATH_GAUSS_POINTS = 3
 """Foreshortening quadrature per element piece: exact for the quartic slope products of cubic elements."""
 STRETCH_GAUSS_POINTS = 8
@@ -227,7 +233,8 @@ def section_axes(stations: Stations, local: np.ndarray) -> tuple[np.ndarray, np.
 
 @dataclass(frozen=True)
 class Strain:
-    """Strain-energy quadrature points in one basis: rows (G, 4, m) of (k_y, k_z, alpha, alpha')."""
+    """Strain-energy quadrature points in one basis: rows (G, 6, m) of (b'_y, b'_z, alpha, alpha', b_y, b_z),
+    b = (0, -w', v') the bending rotation vector of the section triads."""
 
     rows: np.ndarray
     weight: np.ndarray
@@ -244,13 +251,50 @@ class Strain:
         return np.sum(self.weight * density(z, self), axis=-1)
 
 
-def density(z: np.ndarray, strain: Strain) -> np.ndarray:
-    """Strain-energy density of (k_y, k_z, alpha, alpha') with the principal axes turned by alpha + alpha_0."""
-    a = z[..., 2] + strain.twist
+TANGENT_SERIES_BELOW = 0.05
+"""t^2 below which the tangent coefficients come from their series (to t^8): the next terms are 1e-15 of them."""
+
+
+def _tangent_coefficients(t2):
+    """(1 - cos t)/t^2 and (t - sin t)/t^3 of t^2 = b.b, analytic in t^2 (complex-step safe): series for small
+    slopes (every elastic state so far), the closed forms above."""
+    half = sixth = 0.0
+    for k in range(4, -1, -1):
+        half = half * (-t2) + 1.0 / math.factorial(2 * k + 2)
+        sixth = sixth * (-t2) + 1.0 / math.factorial(2 * k + 3)
+    small = np.real(t2) < TANGENT_SERIES_BELOW
+    if np.all(small):
+        return half, sixth
+    with np.errstate(invalid="ignore", divide="ignore"):
+        safe = np.where(small, 1.0, t2)
+        t = np.sqrt(safe)
+        return (np.where(small, half, (1.0 - np.cos(t)) / safe), np.where(small, sixth, (t - np.sin(t)) / (t * safe)))
+
+
+def curvature(z: np.ndarray, twist: np.ndarray) -> np.ndarray:
+    """Body curvature (k_x, k_eta, k_zeta) (..., 3) of (b'_y, b'_z, alpha, alpha', b_y, b_z) at section angles
+    alpha + twist: that of the section triad T = R(b) Rx(a), a = alpha + alpha_0, less the reference state's (the
+    built-in twist rate alpha_0' about x),
+
+        K = axial(T^T T') - e_x alpha_0' = Rx(a)^T Tan(b)^T b' + e_x alpha',
+        Tan(b)^T = I - (1 - cos t)/t^2 [b]x + (t - sin t)/t^3 [b]x^2,  t^2 = b.b,
+
+    in the section's principal axes (eta chord, zeta normal). b and b' lie in the y-z plane, so b x b' = e_x q with
+    q = b_y b'_z - b_z b'_y = v' w'' - w' v'': torsion takes the kinematic term -(1 - cos t)/t^2 q and the
+    bending curvatures the slope^2 terms (t - sin t)/t^3 (b_z q, -b_y q)."""
+    d_y, d_z, b_y, b_z = z[..., 0], z[..., 1], z[..., 4], z[..., 5]
+    q = b_y * d_z - b_z * d_y
+    half, sixth = _tangent_coefficients(b_y * b_y + b_z * b_z)
+    k_y, k_z = d_y + sixth * b_z * q, d_z - sixth * b_y * q
+    a = z[..., 2] + twist
     c, s = np.cos(a), np.sin(a)
-    k_eta = c * z[..., 0] + s * z[..., 1]
-    k_zeta = -s * z[..., 0] + c * z[..., 1]
-    return 0.5 * (strain.flap_ei * k_eta**2 + strain.chord_ei * k_zeta**2 + strain.gj * z[..., 3]**2)
+    return np.stack([z[..., 3] - half * q, c * k_y + s * k_z, -s * k_y + c * k_z], -1)
+
+
+def density(z: np.ndarray, strain: Strain) -> np.ndarray:
+    """Strain-energy density 1/2 [GJ k_x^2 + EI_f k_eta^2 + EI_c k_zeta^2] of the triads' curvature (`curvature`)."""
+    k = curvature(z, strain.twist)
+    return 0.5 * (strain.gj * k[..., 0]**2 + strain.flap_ei * k[..., 1]**2 + strain.chord_ei * k[..., 2]**2)
 
 
 @dataclass(frozen=True)
@@ -495,7 +539,7 @@ def assemble(mesh: Mesh, omega: float, book: StationBook, aero_x: np.ndarray, ae
                     mass_station.append(st), mass_offset.append((0.0, y_off, z_off)), mass.append(0.25 * m * w)
             xs, ws = gauss(a, b, STRAIN_GAUSS_POINTS)
             rr = mesh.rows(beam, xs)
-            s_rows.append(np.stack([-rr["ddw"], rr["ddv"], rr["alpha"], rr["dalpha"]], 1))
+            s_rows.append(np.stack([-rr["ddw"], rr["ddv"], rr["alpha"], rr["dalpha"], -rr["dw"], rr["dv"]], 1))
             s_w.append(ws), s_tw.append(sec.twist(xs))
             s_f.append(sec.flap_ei(xs)), s_c.append(sec.chord_ei(xs)), s_gj.append(sec.gj(xs))
     aero_station = [book.at(aero_beam, x) for x in aero_x]
