@@ -61,8 +61,13 @@ MASS_GAUSS_POINTS = 4
 """Mass stations per element: exact for the mass matrix of cubic elements (degree 6); the twist turns the
 section inertias by under 5 deg across an element, which 4 points integrate to far below 1e-10."""
 STRAIN_GAUSS_POINTS = 3
-"""Strain-energy points per element: exact for the linear curvatures (linear in an element) times a linear
-stiffness; the slope^2 terms of the exact curvature are integrated to the order of the elements."""
+"""Bending-energy points per element: exact for the linear curvatures (linear in an element) times a linear
+stiffness; the slope^2 terms of the exact curvature are integrated to the order of the elements. Torsion takes
+one point, the element's midpoint: exact for the linear theory (alpha' constant, GJ linear), and it samples the
+kinematic torsion once per element, which alpha' (one value per element) can take up. On three points alpha'
+cannot and the cuff/blade's torsion locks: the kinematic torsion raised the Fig. 13 x0.6 coned vacuum lag 2.5e-4
+on the paper's mesh (1 cuff, 7 blade elements), 0.1e-4 on a 4x finer one; on the midpoint the two meshes give
+the same lag to 1e-7."""
 PATH_GAUSS_POINTS = 3
 """Foreshortening quadrature per element piece: exact for the quartic slope products of cubic elements."""
 STRETCH_GAUSS_POINTS = 8
@@ -234,7 +239,8 @@ def section_axes(stations: Stations, local: np.ndarray) -> tuple[np.ndarray, np.
 @dataclass(frozen=True)
 class Strain:
     """Strain-energy quadrature points in one basis: rows (G, 6, m) of (b'_y, b'_z, alpha, alpha', b_y, b_z),
-    b = (0, -w', v') the bending rotation vector of the section triads."""
+    b = (0, -w', v') the bending rotation vector of the section triads; each point carries bending (EI) or
+    torsion (GJ) stiffness, the other zero (STRAIN_GAUSS_POINTS)."""
 
     rows: np.ndarray
     weight: np.ndarray
@@ -537,11 +543,15 @@ def assemble(mesh: Mesh, omega: float, book: StationBook, aero_x: np.ndarray, ae
                 st = book.at(beam, x)
                 for y_off, z_off in section_offsets(m, fi, ci):
                     mass_station.append(st), mass_offset.append((0.0, y_off, z_off)), mass.append(0.25 * m * w)
+            # bending on the Gauss points, torsion on the midpoint (no GJ on the one, no EI on the other)
             xs, ws = gauss(a, b, STRAIN_GAUSS_POINTS)
+            xs, ws = np.append(xs, 0.5 * (a + b)), np.append(ws, b - a)
+            bending = np.arange(xs.size) < STRAIN_GAUSS_POINTS
             rr = mesh.rows(beam, xs)
             s_rows.append(np.stack([-rr["ddw"], rr["ddv"], rr["alpha"], rr["dalpha"], -rr["dw"], rr["dv"]], 1))
             s_w.append(ws), s_tw.append(sec.twist(xs))
-            s_f.append(sec.flap_ei(xs)), s_c.append(sec.chord_ei(xs)), s_gj.append(sec.gj(xs))
+            s_f.append(bending * sec.flap_ei(xs)), s_c.append(bending * sec.chord_ei(xs))
+            s_gj.append(~bending * sec.gj(xs))
     aero_station = [book.at(aero_beam, x) for x in aero_x]
     keys = book.keys
     beam_of, x_of = np.array([k[0] for k in keys]), np.array([k[1] for k in keys])
