@@ -19,17 +19,17 @@ not solver_fem's geometrically exact beams):
   undeformed blade, int T / EA (EA from the case, assumption A-EA); axial vibration is left out (its
   frequencies are far above the rotor's). Centrifugal stiffening, the cuff's compression and in-plane
   softening all come out of the centripetal acceleration acting on these positions (linearization.py).
-* Sections: the triad is T = R(b) Rx(alpha + alpha_0), b = (0, -w', v') the bending rotation vector
-  (exponential map) and alpha_0 the built-in twist (blade only; so it jumps by 38.75 deg at the outer
+* Sections: the triad is T = R(b) Rx(alpha + alpha_0), b = (0, -w', v') arcsin(s)/s the bending rotation vector
+  (exponential map; s^2 = v'^2 + w'^2: it turns the section's x axis onto the inextensional tangent
+  (sqrt(1 - s^2), v', w')) and alpha_0 the built-in twist (blade only; so it jumps by 38.75 deg at the outer
   bearing). Section mass points sit at offsets turned by T; aerodynamic chord and normal are T's y and z axes.
 * Strain energy: 1/2 int [GJ k_x^2 + EI_f k_eta^2 + EI_c k_zeta^2] of the exact body curvature of the section
   triads, K = axial(T^T T') less the reference state's built-in twist rate: K = Rx(a)^T Tan(b)^T b' + e_x alpha'
   (`curvature`), in the principal axes turned by the section angle a (yoke: phi, untwisted, fixed to the hub;
   cuff/blade: theta + twist, which changes nothing for their isotropic sections). To first order (k_y, k_z) =
   (-w'', v'') and k_x = alpha'; the slopes add the kinematic torsion 1/2 (w' v'' - v' w'') and bending terms of
-  relative size slope^2. What stays second order is the triads' own kinematics: the foreshortening U above
-  (the exact inextensional one has terms of order slope^4), and the bending angle |b| taken as the slope
-  (the unit tangent's angle is arcsin of it), so the triads' x axis leaves the deformed axis at order slope^3.
+  relative size slope^2 (those of arcsin among them). What stays second order is the foreshortening U above
+  (the exact inextensional one has terms of order slope^4).
 * Bearings (Table 2): the relative displacement of the cuff/blade station from the yoke station, in the
   yoke's section axes, on ky, kz (and kx at the inner bearing; the outer one is axially rigid, which the
   shared axial support enforces), and the relative rotation vector log(T_yoke^T T_cuff) on the three
@@ -217,10 +217,17 @@ def axis_points(stations: Stations, local: np.ndarray) -> np.ndarray:
                                               local[..., 1]], -1))
 
 
+def bending_vector(slope_y: np.ndarray, slope_z: np.ndarray) -> np.ndarray:
+    """The rotation vector (0, -w', v') arcsin(s)/s (..., 3) of (slope_y, slope_z) = (-w', v'), s^2 = v'^2 + w'^2:
+    it turns e_x onto the inextensional axis tangent (sqrt(1 - s^2), v', w')."""
+    g = _arcsin_ratio(slope_y * slope_y + slope_z * slope_z)[0]
+    return np.stack([0 * slope_y, g * slope_y, g * slope_z], -1)
+
+
 def section_triads(stations: Stations, local: np.ndarray) -> np.ndarray:
-    """Section triads T = P R(0, -w', v') Rx(alpha + alpha_0), (..., S, 3, 3), P the mount's rotation."""
-    zero = 0 * local[..., 2]
-    bend = rotation_from_vector(np.stack([zero, -local[..., 3], local[..., 2]], -1))
+    """Section triads T = P R(b) Rx(alpha + alpha_0), (..., S, 3, 3), P the mount's rotation, b the bending
+    vector of the slopes (`bending_vector`)."""
+    bend = rotation_from_vector(bending_vector(-local[..., 3], local[..., 2]))
     return stations.mount.frames(bend @ rotation_x(local[..., 4] + stations.twist))
 
 
@@ -228,7 +235,7 @@ def section_axes(stations: Stations, local: np.ndarray) -> tuple[np.ndarray, np.
     """The chord (toward the leading edge) and normal axes of the section triads, (..., S, 3) each, without
     forming the triads: P R(b) applied to (0, cos a, sin a) and (0, -sin a, cos a)."""
     zero = 0 * local[..., 2]
-    bend = np.stack([zero, -local[..., 3], local[..., 2]], -1)
+    bend = bending_vector(-local[..., 3], local[..., 2])
     a = local[..., 4] + stations.twist
     c, s = np.cos(a), np.sin(a)
     at = stations.mount
@@ -238,8 +245,8 @@ def section_axes(stations: Stations, local: np.ndarray) -> tuple[np.ndarray, np.
 
 @dataclass(frozen=True)
 class Strain:
-    """Strain-energy quadrature points in one basis: rows (G, 6, m) of (b'_y, b'_z, alpha, alpha', b_y, b_z),
-    b = (0, -w', v') the bending rotation vector of the section triads; each point carries bending (EI) or
+    """Strain-energy quadrature points in one basis: rows (G, 6, m) of (-w'', v'', alpha, alpha', -w', v') (the
+    slopes' rates and the slopes the bending vector is made of, `curvature`); each point carries bending (EI) or
     torsion (GJ) stiffness, the other zero (STRAIN_GAUSS_POINTS)."""
 
     rows: np.ndarray
@@ -258,7 +265,27 @@ class Strain:
 
 
 TANGENT_SERIES_BELOW = 0.05
-"""t^2 below which the tangent coefficients come from their series (to t^8): the next terms are 1e-15 of them."""
+"""t^2 (and s^2) below which the tangent coefficients (and arcsin(s)/s) come from their series (to t^8): the next
+terms are below 1e-13 of them."""
+
+
+def _arcsin_ratio(s2):
+    """arcsin(s)/s and its derivative in s^2, analytic in s^2 (complex-step safe): series for small slopes, the
+    closed forms above (d/ds^2 = (1/sqrt(1 - s^2) - arcsin(s)/s) / (2 s^2))."""
+    c = [math.comb(2 * k, k) / (4**k * (2 * k + 1)) for k in range(9)]
+    ratio = rate = 0.0
+    for k in range(8, -1, -1):
+        ratio = ratio * s2 + c[k]
+    for k in range(8, 0, -1):
+        rate = rate * s2 + k * c[k]
+    small = np.real(s2) < TANGENT_SERIES_BELOW
+    if np.all(small):
+        return ratio, rate
+    with np.errstate(invalid="ignore", divide="ignore"):
+        safe = np.where(small, 0.5, s2)
+        closed = np.arcsin(np.sqrt(safe)) / np.sqrt(safe)
+        closed_rate = (1.0 / np.sqrt(1.0 - safe) - closed) / (2 * safe)
+        return np.where(small, ratio, closed), np.where(small, rate, closed_rate)
 
 
 def _tangent_coefficients(t2):
@@ -278,17 +305,21 @@ def _tangent_coefficients(t2):
 
 
 def curvature(z: np.ndarray, twist: np.ndarray) -> np.ndarray:
-    """Body curvature (k_x, k_eta, k_zeta) (..., 3) of (b'_y, b'_z, alpha, alpha', b_y, b_z) at section angles
-    alpha + twist: that of the section triad T = R(b) Rx(a), a = alpha + alpha_0, less the reference state's (the
-    built-in twist rate alpha_0' about x),
+    """Body curvature (k_x, k_eta, k_zeta) (..., 3) of the strain point's (-w'', v'', alpha, alpha', -w', v') at
+    section angles alpha + twist: that of the section triad T = R(b) Rx(a), a = alpha + alpha_0, b the bending vector
+    of the slopes (`bending_vector`, b' its span derivative), less the reference state's (the built-in twist rate
+    alpha_0' about x),
 
         K = axial(T^T T') - e_x alpha_0' = Rx(a)^T Tan(b)^T b' + e_x alpha',
         Tan(b)^T = I - (1 - cos t)/t^2 [b]x + (t - sin t)/t^3 [b]x^2,  t^2 = b.b,
 
     in the section's principal axes (eta chord, zeta normal). b and b' lie in the y-z plane, so b x b' = e_x q with
-    q = b_y b'_z - b_z b'_y = v' w'' - w' v'': torsion takes the kinematic term -(1 - cos t)/t^2 q and the
-    bending curvatures the slope^2 terms (t - sin t)/t^3 (b_z q, -b_y q)."""
-    d_y, d_z, b_y, b_z = z[..., 0], z[..., 1], z[..., 4], z[..., 5]
+    q = b_y b'_z - b_z b'_y = (arcsin(s)/s)^2 (v' w'' - w' v''): torsion takes the kinematic term
+    -(1 - cos t)/t^2 q and the bending curvatures the slope^2 terms (t - sin t)/t^3 (b_z q, -b_y q)."""
+    g, dg = _arcsin_ratio(z[..., 4]**2 + z[..., 5]**2)
+    radial = 2 * dg * (z[..., 4] * z[..., 0] + z[..., 5] * z[..., 1])
+    b_y, b_z = g * z[..., 4], g * z[..., 5]
+    d_y, d_z = g * z[..., 0] + radial * z[..., 4], g * z[..., 1] + radial * z[..., 5]
     q = b_y * d_z - b_z * d_y
     half, sixth = _tangent_coefficients(b_y * b_y + b_z * b_z)
     k_y, k_z = d_y + sixth * b_z * q, d_z - sixth * b_y * q

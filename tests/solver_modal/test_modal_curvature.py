@@ -35,7 +35,7 @@ def _state(blade, slope_rad: float, seed: int) -> np.ndarray:
 
 
 def _strain_point(mesh, beam: int, x: np.ndarray, d: np.ndarray) -> np.ndarray:
-    """(b'_y, b'_z, alpha, alpha', b_y, b_z) at stations x of one beam, as the strain points take them."""
+    """(-w'', v'', alpha, alpha', -w', v') at stations x of one beam, as the strain points take them."""
     rr = mesh.rows(beam, x)
     return np.stack([-rr["ddw"], rr["ddv"], rr["alpha"], rr["dalpha"], -rr["dw"], rr["dv"]], 1) @ d
 
@@ -95,3 +95,23 @@ def test_curvature_is_complex_analytic_across_the_series_switch():
         h = 1e-6
         central = (curvature(z + h * direction, twist) - curvature(z - h * direction, twist)) / (2 * h)
         np.testing.assert_allclose(step, central, rtol=1e-7, atol=1e-12)
+
+
+@pytest.mark.parametrize("slope_rad", [0.05, 0.4])
+def test_section_x_axis_is_the_inextensional_axis_tangent(slope_rad):
+    """The triads' x axis is the unit tangent (sqrt(1 - s^2), v', w') of an inextensional axis whose lateral slopes
+    are v', w' (s^2 = v'^2 + w'^2): the bending angle is arcsin(s), not s (which leaves it by s^3 / 6)."""
+    blade = build_beam_blade(subcase("fig07_elastic_rotor"))
+    mesh = blade.mesh
+    d = _state(blade, slope_rad, seed=11)
+    for beam in (YOKE, CUFF_BLADE):
+        x = _inside_elements(mesh.beams[beam].nodes)
+        rr = mesh.rows(beam, x)
+        rows = np.stack([rr["v"], rr["w"], rr["dv"], rr["dw"], rr["alpha"]], 1)
+        stations = Stations(x=x, twist=mesh.beams[beam].section.twist(x), stretch=np.zeros(x.size), rows=rows,
+                            G=np.zeros((x.size, d.size, d.size)))
+        local = stations.local(d)
+        dv, dw = local[:, 2], local[:, 3]
+        tangent = np.stack([np.sqrt(1 - dv**2 - dw**2), dv, dw], -1)
+        # rounding of the Rodrigues formula and the arcsin: 1e-15 on unit vectors
+        np.testing.assert_allclose(section_triads(stations, local)[:, :, 0], tangent, rtol=0, atol=1e-14)
