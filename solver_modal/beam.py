@@ -1,8 +1,9 @@
 """solver_modal's beam model of one elastic blade (Table 4, dual load path): mesh, shape functions, sampled
 stations, strain energy, bearings and pitch link, as complex-analytic functions of the nodal coordinates.
 
-Formulation (second-order "moderate deflection" kinematics with the exact curvature of its section triads,
-not solver_fem's geometrically exact beams):
+Formulation (inextensional kinematics, exact in the slopes, on cubic bending and linear torsion elements; not
+solver_fem's geometrically exact beams, though with 5 deg precone in vacuum its coning and its lag frequency's
+precone change agree with theirs to 1e-4 and 1e-5, tests/parity/test_lag_precone_gap.py):
 
 * Two beams in the blade frame (x span, y toward the leading edge, z upstream): the yoke from the hub
   centre to the outer bearing, clamped at the hub centre, and the cuff/blade from the inner bearing to the
@@ -11,14 +12,16 @@ not solver_fem's geometrically exact beams):
   elements): on the yoke its elastic twist phi, on the cuff/blade the whole feathering angle theta, large
   (it carries the collective).
 * Inextensional bending: a point of the axis at station x sits at (x + u_e(x) + U(x), v, w) with the
-  foreshortening U(x) = -1/2 int (v'^2 + w'^2) along the beam from its axial support (the yoke from the
-  hub centre; the cuff/blade from the outer bearing, which is axially rigid along the yoke's section
-  axis there, on top of the yoke's foreshortening; the inner bearing is axially free). U, with the
-  second-order shift of the support along the yoke's tilted axis, is an exact quadratic form of the
-  nodal coordinates, -1/2 d^T G_x d. u_e is the quasi-static elastic stretch under the centrifugal tension of the
-  undeformed blade, int T / EA (EA from the case, assumption A-EA); axial vibration is left out (its
-  frequencies are far above the rotor's). Centrifugal stiffening, the cuff's compression and in-plane
-  softening all come out of the centripetal acceleration acting on these positions (linearization.py).
+  foreshortening U(x) = int (sqrt(1 - v'^2 - w'^2) - 1) along the beam from its axial support (the yoke from
+  the hub centre; the cuff/blade from the outer bearing, which is axially rigid along the yoke's section
+  axis there, on top of the yoke's foreshortening; the inner bearing is axially free). Its second-order part,
+  with the second-order shift of the support along the yoke's tilted axis (the one part left at second order:
+  it acts on the bearing's small relative displacement), is an exact quadratic form of the nodal
+  coordinates, -1/2 d^T G_x d; the rest is a quadrature of the slopes (Stations). u_e is the quasi-static
+  elastic stretch under the centrifugal tension of the undeformed blade, int T / EA (EA from the case,
+  assumption A-EA); axial vibration is left out (its frequencies are far above the rotor's). Centrifugal
+  stiffening, the cuff's compression and in-plane softening all come out of the centripetal acceleration
+  acting on these positions (linearization.py).
 * Sections: the triad is T = R(b) Rx(alpha + alpha_0), b = (0, -w', v') arcsin(s)/s the bending rotation vector
   (exponential map; s^2 = v'^2 + w'^2: it turns the section's x axis onto the inextensional tangent
   (sqrt(1 - s^2), v', w')) and alpha_0 the built-in twist (blade only; so it jumps by 38.75 deg at the outer
@@ -28,8 +31,7 @@ not solver_fem's geometrically exact beams):
   (`curvature`), in the principal axes turned by the section angle a (yoke: phi, untwisted, fixed to the hub;
   cuff/blade: theta + twist, which changes nothing for their isotropic sections). To first order (k_y, k_z) =
   (-w'', v'') and k_x = alpha'; the slopes add the kinematic torsion 1/2 (w' v'' - v' w'') and bending terms of
-  relative size slope^2 (those of arcsin among them). What stays second order is the foreshortening U above
-  (the exact inextensional one has terms of order slope^4).
+  relative size slope^2 (those of arcsin among them).
 * Bearings (Table 2): the relative displacement of the cuff/blade station from the yoke station, in the
   yoke's section axes, on ky, kz (and kx at the inner bearing; the outer one is axially rigid, which the
   shared axial support enforces), and the relative rotation vector log(T_yoke^T T_cuff) on the three
@@ -70,6 +72,8 @@ on the paper's mesh (1 cuff, 7 blade elements), 0.1e-4 on a 4x finer one; on the
 the same lag to 1e-7."""
 PATH_GAUSS_POINTS = 3
 """Foreshortening quadrature per element piece: exact for the quartic slope products of cubic elements."""
+REST_GAUSS_POINTS = 5
+"""Quadrature per element piece of the foreshortening's higher terms: exact for their first, -1/8 s^4 (degree 8)."""
 STRETCH_GAUSS_POINTS = 8
 """Elastic-stretch quadrature per piece: T / EA is a quadratic over a linear law; 8 points are exact to 1e-12."""
 
@@ -188,7 +192,10 @@ def _pieces(nodes: np.ndarray, a: float, b: float, points: int):
 class Stations:
     """Sampled stations of the beams in one coordinate basis y (nodal coordinates d = A y).
 
-    rows: (S, 5, m) maps y to (v, w, v', w', alpha); G: (S, m, m) the foreshortening U = -1/2 y^T G y."""
+    rows: (S, 5, m) maps y to (v, w, v', w', alpha). The foreshortening is U = -1/2 y^T G y (G: (S, m, m), with the
+    support's shift) plus int f(s^2) along each station's path, f(s^2) = sqrt(1 - s^2) - 1 + s^2/2 the rest of the
+    exact inextensional one, by quadrature: path_slopes (N, 2, m) maps y to (v', w') at N path points,
+    path_weights (S, N) are each station's signed weights on them (None: U second order)."""
 
     x: np.ndarray
     twist: np.ndarray          # built-in section angle alpha_0
@@ -196,19 +203,52 @@ class Stations:
     rows: np.ndarray
     G: np.ndarray
     mount: Mount = Mount()     # where the blade frame sits in the hub frame (precone, undersling)
+    path_slopes: np.ndarray | None = None
+    path_weights: np.ndarray | None = None
 
     def project(self, A: np.ndarray) -> Stations:
-        return dataclasses.replace(self, rows=self.rows @ A, G=A.T @ self.G @ A)
+        slopes = None if self.path_slopes is None else self.path_slopes @ A
+        return dataclasses.replace(self, rows=self.rows @ A, G=A.T @ self.G @ A, path_slopes=slopes)
 
     def subset(self, index: np.ndarray) -> Stations:
+        slopes = weights = None
+        if self.path_slopes is not None:
+            weights = self.path_weights[index]
+            used = np.any(weights != 0, axis=0)
+            slopes, weights = self.path_slopes[used], weights[:, used]
         return Stations(x=self.x[index], twist=self.twist[index], stretch=self.stretch[index], rows=self.rows[index],
-                        G=self.G[index], mount=self.mount)
+                        G=self.G[index], mount=self.mount, path_slopes=slopes, path_weights=weights)
 
     def local(self, y: np.ndarray) -> np.ndarray:
         """(v, w, v', w', alpha, U) at every station for coordinates y (..., m) -> (..., S, 6)."""
         lin = np.tensordot(y, self.rows, axes=([-1], [2]))                   # (..., S, 5)
         fore = -0.5 * np.sum(np.tensordot(y, self.G, axes=([-1], [1])) * y[..., None, :], -1)
+        if self.path_slopes is not None:
+            slopes = np.tensordot(y, self.path_slopes, axes=([-1], [2]))     # (..., N, 2)
+            fore = fore + _inextensional_rest(np.sum(slopes * slopes, -1))[0] @ self.path_weights.T
         return np.concatenate([lin, fore[..., None]], -1)
+
+    def fore_gradient(self, y: np.ndarray) -> np.ndarray:
+        """dU/dy (S, m) at every station, y (m,)."""
+        grad = -self.G @ y
+        if self.path_slopes is None:
+            return grad
+        slopes = self.path_slopes @ y                                         # (N, 2)
+        rate = _inextensional_rest(np.sum(slopes * slopes, -1))[1]
+        return grad + self.path_weights @ (2 * rate[:, None] * np.einsum("nk,nkm->nm", slopes, self.path_slopes))
+
+    def fore_hessian(self, y: np.ndarray, coefficient: np.ndarray) -> np.ndarray:
+        """sum_s coefficient_s d2U_s/dy2 (m, m), y (m,), coefficient (S,)."""
+        hess = -np.tensordot(coefficient, self.G, axes=1)
+        if self.path_slopes is None:
+            return hess
+        slopes = self.path_slopes @ y
+        _, rate, curve = _inextensional_rest(np.sum(slopes * slopes, -1))
+        c = coefficient @ self.path_weights                                   # (N,)
+        u = np.einsum("nk,nkm->nm", slopes, self.path_slopes)                 # d(s^2)/dy / 2
+        P = self.path_slopes.reshape(-1, self.path_slopes.shape[-1])
+        return (hess + 2 * P.T @ (np.repeat(c * rate, 2)[:, None] * P)
+                + 4 * u.T @ ((c * curve)[:, None] * u))
 
 
 def axis_points(stations: Stations, local: np.ndarray) -> np.ndarray:
@@ -262,6 +302,24 @@ class Strain:
     def energy(self, y: np.ndarray) -> np.ndarray:
         z = np.tensordot(y, self.rows, axes=([-1], [2]))
         return np.sum(self.weight * density(z, self), axis=-1)
+
+
+def _inextensional_rest(s2):
+    """f = sqrt(1 - s^2) - 1 + s^2/2 and its first two derivatives in s^2, analytic in s^2 (complex-step safe):
+    series (to s^18; the next term is below 1e-11 of f) for small slopes, the closed forms above."""
+    c = [math.comb(2 * k, k) / (4**k * (2 * k - 1)) for k in range(10)]      # sqrt(1 - t) = -sum_k c_k t^k
+    f = rate = curve = 0.0
+    for k in range(9, 1, -1):
+        f, rate, curve = f * s2 - c[k], rate * s2 - k * c[k], curve * s2 - k * (k - 1) * c[k]
+    f, rate = f * s2 * s2, rate * s2
+    small = np.real(s2) < TANGENT_SERIES_BELOW
+    if np.all(small):
+        return f, rate, curve
+    with np.errstate(invalid="ignore"):
+        safe = np.where(small, 0.5, s2)
+        root = np.sqrt(1.0 - safe)
+        return (np.where(small, f, root - 1.0 + 0.5 * safe), np.where(small, rate, 0.5 - 0.5 / root),
+                np.where(small, curve, -0.25 / (root * (1.0 - safe))))
 
 
 TANGENT_SERIES_BELOW = 0.05
@@ -508,6 +566,32 @@ class _Paths:
         return own + self(parent, np.array([parent_x]))
 
 
+def _path_quadrature(mesh: Mesh, beam_of: np.ndarray, x_of: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Points along the load paths from the axial support to every station (beam_of, x_of), each point once:
+    their slope rows (N, 2, n_dofs) of (v', w') and every station's signed weights on them (S, N)."""
+    index: dict[tuple[int, float], int] = {}
+    entries = []
+    for station, (beam, x) in enumerate(zip(beam_of, x_of)):
+        while True:
+            spec = mesh.beams[beam]
+            xs, ws = _pieces(spec.nodes, spec.support_x, x, REST_GAUSS_POINTS)
+            entries += [(station, index.setdefault((int(beam), float(p)), len(index)), w) for p, w in zip(xs, ws)]
+            if spec.support is None:
+                break
+            beam, x = spec.support
+    weights = np.zeros((x_of.size, len(index)))
+    for station, point, w in entries:
+        weights[station, point] += w
+    keys = np.array(list(index), dtype=float).reshape(-1, 2)
+    slopes = np.zeros((len(index), 2, mesh.n_dofs))
+    for beam in range(len(mesh.beams)):
+        on = np.flatnonzero(keys[:, 0] == beam)
+        if on.size:
+            rr = mesh.rows(beam, keys[on, 1])
+            slopes[on] = np.stack([rr["dv"], rr["dw"]], 1)
+    return slopes, weights
+
+
 def _tie_gram(mesh: Mesh, beam: int) -> np.ndarray:
     """Second-order axial shift of a supported beam: its support point is held along the parent's section axis
     at the support (the bearing is housed in the parent), so the relative displacement (dx, dv, dw) there obeys
@@ -602,7 +686,9 @@ def assemble(mesh: Mesh, omega: float, book: StationBook, aero_x: np.ndarray, ae
             rows[on] = np.stack([rr["v"], rr["w"], rr["dv"], rr["dw"], rr["alpha"]], 1)
             G[on] = grams(beam, x_of[on]) + _tie_gram(mesh, beam)
             stretch[on] = stretches(beam, x_of[on])
-    stations = Stations(x=x_of, twist=np.array([k[2] for k in keys]), stretch=stretch, rows=rows, G=G, mount=where)
+    path_slopes, path_weights = _path_quadrature(mesh, beam_of, x_of)
+    stations = Stations(x=x_of, twist=np.array([k[2] for k in keys]), stretch=stretch, rows=rows, G=G, mount=where,
+                        path_slopes=path_slopes, path_weights=path_weights)
     strain = Strain(rows=np.concatenate(s_rows), weight=np.concatenate(s_w), flap_ei=np.concatenate(s_f),
                     chord_ei=np.concatenate(s_c), gj=np.concatenate(s_gj), twist=np.concatenate(s_tw))
     return BeamBlade(mesh=mesh, stations=stations, strain=strain, mass_station=np.array(mass_station, dtype=int),
@@ -701,7 +787,7 @@ def build_beam_blade(case: SubCase) -> BeamBlade:
 
 def deformed_tangent(blade: BeamBlade, y: np.ndarray, station: int) -> np.ndarray:
     """Unit tangent of the deformed axis at a station in the hub frame (inextensional: the blade frame's
-    (1 - (v'^2 + w'^2)/2, v', w'), mounted)."""
+    (sqrt(1 - v'^2 - w'^2), v', w'), mounted)."""
     local = blade.stations.subset([station]).local(y)[..., 0, :]
-    t = np.stack([1.0 - 0.5 * (local[..., 2]**2 + local[..., 3]**2), local[..., 2], local[..., 3]], -1)
-    return blade.stations.mount.vectors(t / np.sqrt(np.sum(t * t, -1, keepdims=True)))
+    t = np.stack([np.sqrt(1.0 - local[..., 2]**2 - local[..., 3]**2), local[..., 2], local[..., 3]], -1)
+    return blade.stations.mount.vectors(t)

@@ -10,8 +10,8 @@ a state d (centrifugal terms in, Coriolis out; docs/design.md "Conventions of th
 with a* = -Omega^2 (x, y, 0) the centripetal acceleration of each mass point (hub frame: the blade's own frame
 is mounted by the precone and undersling, blade.Mount). Every point depends on the
 nodal coordinates through the six local variables of its station (v, w, v', w', alpha, U), linear in d but
-for the quadratic foreshortening U = -1/2 d^T G d, so J = f_w W and H = W^T f_ww W + f_U (-G): the point
-functions are differentiated in their six local variables only (complex step, central differences).
+for the foreshortening U (beam.Stations), so J = f_w W and H = W^T f_ww W + f_U U_dd: the point functions are
+differentiated in their six local variables only (complex step, central differences).
 """
 
 from __future__ import annotations
@@ -59,8 +59,7 @@ def _pointwise_derivatives(fn, local: np.ndarray):
 def _station_jacobian(blade: BeamBlade, y: np.ndarray, stations: np.ndarray) -> np.ndarray:
     """W_s = d(v, w, v', w', alpha, U)/dy at the given stations: (S, 6, m)."""
     st = blade.stations
-    fore = -np.einsum("sij,j->si", st.G[stations], y)
-    return np.concatenate([st.rows[stations], fore[:, None, :]], 1)
+    return np.concatenate([st.rows[stations], st.fore_gradient(y)[stations, None, :]], 1)
 
 
 def vacuum_matrices(blade: BeamBlade, y: np.ndarray, collective: float, omega: float) -> tuple[np.ndarray, np.ndarray]:
@@ -98,7 +97,7 @@ def vacuum_matrices(blade: BeamBlade, y: np.ndarray, collective: float, omega: f
     K = -omega**2 * (mJ.reshape(J.shape)[:, :2].reshape(-1, J.shape[-1]).T @ J[:, :2].reshape(-1, J.shape[-1]))
     gH = np.einsum("pc,pckl->pkl", g, f_ww) @ Wp                                     # (P, 6, m)
     K = K + Wp.reshape(-1, Wp.shape[-1]).T @ gH.reshape(-1, Wp.shape[-1])
-    K = K - np.tensordot(g @ P[:, 0], st.G[ps], axes=1)                             # U acts along the coned span
+    K = K + st.fore_hessian(y, np.bincount(ps, g @ P[:, 0], st.x.size))              # U acts along the coned span
     # strain energy: each quadrature point's density in its (k_y, k_z, alpha, alpha')
     strain = blade.strain
     z = np.einsum("gkm,m->gk", strain.rows, y)
@@ -114,7 +113,8 @@ def vacuum_matrices(blade: BeamBlade, y: np.ndarray, collective: float, omega: f
         used = np.array(used)
         _, grad, hess = jacobian_and_hessian(energy, local[used].ravel())
         Wu = W[used].reshape(used.size * 6, -1)
-        K = K + Wu.T @ hess @ Wu - np.tensordot(grad.reshape(used.size, 6)[:, 5], st.G[used], axes=1)
+        K = K + Wu.T @ hess @ Wu + st.fore_hessian(y, np.bincount(used, grad.reshape(used.size, 6)[:, 5],
+                                                                  st.x.size))
     return 0.5 * (M + M.T), 0.5 * (K + K.T)
 
 

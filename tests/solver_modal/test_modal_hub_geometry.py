@@ -197,17 +197,33 @@ def test_at_a_crawling_rotor_speed_the_coning_is_the_precone():
     assert trim["coning_deg"] == pytest.approx(5.0, abs=1e-4)
 
 
+LINEAR_PRECONE_DEG = 0.25
+"""A precone whose nonlinear share is negligible: 0.002 % by the oracle's estimate (it grows as precone^2)."""
+LINEAR_THEORIES_DIFFER = 0.0015
+"""The oracle's and this model's linear static flattening differ by 0.12 % (measured at 0.25 deg; the same with the
+second-order kinematics, with the beam 4x finer and with 15 modes: not discretization, not located); the bound
+keeps it from growing unseen."""
+
+
+def _shares(precone_deg: float) -> tuple[float, float]:
+    """(flattening, tip height) of this model relative to the oracle's linear static solution, less 1."""
+    oracle = table4_static_coning(742.0, precone_deg, unconed_loads=True)
+    trim = vacuum_trim(precone_deg)
+    flattening = (precone_deg - trim["coning_deg"]) / (precone_deg - oracle.tip_coning_deg)
+    return flattening - 1.0, trim["tip_flap_in"] / oracle.tip_z_in - 1.0
+
+
 @pytest.mark.parametrize("precone_deg,nonlinear", [(2.5, 0.002), (5.0, 0.008)])
 def test_the_coned_blade_flattens_like_the_independent_static_solution(precone_deg, nonlinear):
     """Against the Rayleigh-Ritz oracle's linear static solution of the preconed Table 4 blade at 742 RPM
     (tests/oracles, table4_static_coning, with the unconed loads so that both are the whole static state). The
     soft yoke gives way: the tip keeps about 15 % of the precone. The oracle is linear; its own estimate of the
-    nonlinear share (a rigid blade on a spring flattening as much) is 0.20 % at 2.5 deg and 0.79 % at 5 deg, the
-    bound here with a 25 % margin. Measured: this model flattens 0.20 % and 0.40 % less; tip height 0.18 % and
-    0.36 % less."""
-    oracle = table4_static_coning(742.0, precone_deg, unconed_loads=True)
-    trim = vacuum_trim(precone_deg)
-    flattening = precone_deg - trim["coning_deg"]
-    expected = precone_deg - oracle.tip_coning_deg
-    assert abs(flattening / expected - 1.0) < 1.25 * nonlinear, (flattening, expected)
-    assert abs(trim["tip_flap_in"] / oracle.tip_z_in - 1.0) < 1.25 * nonlinear
+    nonlinear share (a rigid blade on a spring flattening as much) is 0.20 % less flattening at 2.5 deg and 0.79 %
+    at 5 deg. The model's difference at a small precone is the two linear theories'; what it adds at a larger
+    one is the nonlinear share, required between 0.5 and 1.25 of the rigid blade's (a different structure
+    flattening as much). Measured: 0.74 and 0.73 of it in flattening, 0.69 and 0.67 in tip height (the
+    second-order kinematics gave 0.38 and 0.36, 0.33 and 0.31)."""
+    linear = _shares(LINEAR_PRECONE_DEG)
+    assert max(abs(linear[0]), abs(linear[1])) < LINEAR_THEORIES_DIFFER, linear
+    for at, small in zip(_shares(precone_deg), linear):
+        assert 0.5 * nonlinear < small - at < 1.25 * nonlinear, (at, small, nonlinear)
