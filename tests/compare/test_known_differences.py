@@ -10,7 +10,7 @@ from compare.known_differences import KnownDifferenceError, load_known_differenc
 def test_the_paper_file_names_real_subcases_with_a_cause_and_its_evidence():
     subcases = {s.id for case in paper_cases() for s in case.subcases}
     known = load_known_differences(known_subcases=subcases)
-    assert "fig12_precone[precone_deg=5.0]" in known
+    assert "fig13_yoke_chord_stiffness[chord_stiffness_lb_in2_scale=0.6]" in known
     assert all(k.cause and k.evidence for k in known.values())
 
 
