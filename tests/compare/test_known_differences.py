@@ -7,11 +7,18 @@ from cases import paper_cases
 from compare.known_differences import KnownDifferenceError, load_known_differences
 
 
-def test_the_paper_file_names_real_subcases_with_a_cause_and_its_evidence():
+def test_the_paper_file_names_only_real_subcases_and_none_today():
+    # every paper sub-case passes parity (whirlpair reproduce --check parity); a new entry names real ones
     subcases = {s.id for case in paper_cases() for s in case.subcases}
-    known = load_known_differences(known_subcases=subcases)
-    assert "fig13_yoke_chord_stiffness[chord_stiffness_lb_in2_scale=0.6]" in known
-    assert all(k.cause and k.evidence for k in known.values())
+    assert load_known_differences(known_subcases=subcases) == {}
+
+
+def test_an_entry_gives_each_of_its_subcases_its_cause_and_evidence(tmp_path):
+    path = tmp_path / "known.toml"
+    path.write_text('[[difference]]\nsubcases = ["a", "b"]\ncause = " the cause "\nevidence = "the runs"\n')
+    known = load_known_differences(path, known_subcases={"a", "b", "c"})
+    assert set(known) == {"a", "b"} and known["a"] is known["b"]
+    assert (known["a"].subcases, known["a"].cause, known["a"].evidence) == (("a", "b"), "the cause", "the runs")
 
 
 @pytest.mark.parametrize("text,problem", [
