@@ -35,7 +35,8 @@ def main() -> None:
         with subprocess.Popen(command, stdout=subprocess.PIPE, text=True) as job:
             for line in job.stdout:                     # the job's own lines, and when its phases begin
                 print(line, end="")
-                for phase, lead in (("solver runs done", "runs: "), ("discretization check", "discretization check"),
+                for phase, lead in (("solver runs done", "runs: "),
+                                    ("discretization check begun", "discretization check"),
                                     ("report written", "report: ")):
                     if line.startswith(lead):
                         marks.setdefault(phase, time.perf_counter() - start)
@@ -47,7 +48,7 @@ def main() -> None:
     print(f"whirlpair reproduce, cold cache, {args.workers} workers: {wall / 60:.1f} min wall "
           f"(exit {job.returncode}); {len(runs)} solver runs, {len(computed)} computed "
           f"(the rest share a model with a computed one or are cut from a longer sweep)")
-    print("  phases ended at: " + ", ".join(f"{phase} {t / 60:.1f} min" for phase, t in marks.items()))
+    print("  phases (minutes from the start): " + ", ".join(f"{phase} {t / 60:.1f} min" for phase, t in marks.items()))
     for solver, group in computed.groupby("solver"):
         print(f"  {solver}: {group['wall_time_s'].sum() / 60:.1f} min of solver time over {len(group)} runs "
               f"(median {group['wall_time_s'].median():.1f} s)")
