@@ -51,8 +51,8 @@ mesh (2e-5 on a 4x finer one), and the regressive lag (30-60 % critical) turns t
 as the fraction of the distance to solver_fem's root left: Fig. 13 x0.6 at 30 / 70 kt, refined basis 0.88 / 0.60,
 8/6/5 modes with the mesh doubled 0.35 / 0.39, these 0.29 / 0.27; Fig. 13 x0.8 at 200 kt 0.44, 0.60 (4x mesh
 0.62: the mesh is converged, the 8/6/5 basis is not), 0.33; Fig. 19 at 0.001267 slug/ft3, 280 / 300 kt 0.41 /
-0.47, 0.61 / 0.65, 0.35 / 0.42. Dearer than the refined run (about 5x per airspeed), so it runs only at the
-airspeeds of the rows the other tests leave."""
+0.47, 0.61 / 0.65, 0.35 / 0.42. Dearer than the refined run (about 4x per airspeed: 3.4 s against 0.77 s on
+Fig. 13 x0.6), so it runs only at the airspeeds of the rows the other tests leave."""
 FINEST_SUFFIX = "#finest"
 """Ends the id of a finest-discretization sub-case: its eigen rows stay apart from the refined run's of the same
 sub-case (in the cache, the refined table and `whirlpair report`)."""

@@ -139,36 +139,37 @@ class RigidBlade:
         """Pitch link, pitch bearing and dual-load-path bearing energy (in-lb) of one blade."""
         if self.n_dof == 0:
             return np.zeros(q.shape[:-1], dtype=q.dtype)
-        energy = self.link.energy(self._horn(q, collective), tilt, collective)
+        pose = self.pose(q, collective)
+        energy = self.link.energy(self._horn(pose, collective), tilt, collective)
         rest = np.zeros(self.n_dof) if self.spring_rest_q is None else self.spring_rest_q
         dq = q - rest
         if self.load_path == "single":
             return energy + 0.5 * self.feather_spring * dq[..., 0] ** 2
-        di = self._inner_offset(q, collective)
+        di = self._inner_offset(pose)
         if self.spring_rest_q is not None:
-            di = di - self._inner_offset(rest, collective)
+            di = di - self._inner_offset(self.pose(rest, collective))
         energy = energy + 0.5 * np.sum(self.inner_k * di * di, axis=-1)
         energy = energy + 0.5 * (self.outer_k[1] * dq[..., 1] ** 2 + self.outer_k[2] * dq[..., 2] ** 2)
         # bearing rotations: feathering about the yoke axis, then bending rotations (parametrization of `pose`)
         return energy + 0.5 * (self.rot_k[0] * dq[..., 0] ** 2 + self.rot_k[1] * dq[..., 3] ** 2
                                + self.rot_k[2] * dq[..., 4] ** 2)
 
-    def _horn(self, q, collective):
-        """The horn point in the hub frame (mounted), gimbal untilted."""
-        R, t = self.pose(q, collective)
+    def _horn(self, pose, collective):
+        """The horn point in the hub frame (mounted), gimbal untilted, for a `pose` (R, t)."""
+        R, t = pose
         return self.mount.positions(t + np.einsum("...ij,...j->...i", R, self.link.on_body(self.link.horn_pos,
                                                                                           collective)))
 
-    def _inner_offset(self, q, collective):
-        """Displacement of the cuff's inner-bearing point from the yoke's (dual load path)."""
-        R, t = self.pose(q, collective)
+    def _inner_offset(self, pose):
+        """Displacement of the cuff's inner-bearing point from the yoke's (dual load path), for a `pose` (R, t)."""
+        R, t = pose
         pi0 = np.array([self.inner_station, 0.0, 0.0])
         return t + np.einsum("...ij,j->...i", R, pi0) - pi0
 
     def springs_at_rest(self, q: np.ndarray, collective: float) -> RigidBlade:
         if self.n_dof == 0:
             return self
-        link = self.link.at_rest(self._horn(q, collective), np.zeros(2), collective)
+        link = self.link.at_rest(self._horn(self.pose(q, collective), collective), np.zeros(2), collective)
         return dataclasses.replace(self, link=link, spring_rest_q=np.array(q, float))
 
     def named_rows(self, q: np.ndarray, collective: float) -> dict[str, np.ndarray]:

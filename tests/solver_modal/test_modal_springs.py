@@ -128,7 +128,7 @@ def link_closed_form(blade, q, collective) -> tuple[float, np.ndarray]:
     transverse projector, (J^T (I - n n^T) J) / l, plus the horn's curvature n . p'' (p' = e x p for each axis
     e, p'' = e_i x (e_j x p) with the tilt outside the feathering)."""
     link = blade.link
-    p = blade._horn(q, collective)
+    p = blade._horn(blade.pose(q, collective), collective)
     s = link.swash_pos + np.array([0.0, 0.0, float(link.swash_shift(collective))])
     d = p - s
     length = float(np.linalg.norm(d))
